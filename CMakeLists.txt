@@ -29,6 +29,11 @@ find_package(OpenMP REQUIRED)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
+# hypre (BoomerAMG, the "amg" pressure preconditioner) and the MPI it is built on; Debian libhypre-dev ships no
+# CMake or pkg-config file.
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre REQUIRED)
+find_library(HYPRE_LIBRARY HYPRE REQUIRED)
 
 include(cmake/SphPlugin.cmake)
 include(GNUInstallDirs)

@@ -7,7 +7,9 @@ target_include_directories(libsph PUBLIC
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(libsph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE nanoflann::nanoflann yaml-cpp PkgConfig::MUPARSER ${VTK_LIBRARIES} ${CMAKE_DL_LIBS})
+  PRIVATE nanoflann::nanoflann yaml-cpp PkgConfig::MUPARSER ${VTK_LIBRARIES} ${CMAKE_DL_LIBS}
+  ${HYPRE_LIBRARY} MPI::MPI_CXX)
+target_include_directories(libsph SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
 target_compile_options(libsph PRIVATE -Wall -Wextra)
 # The public headers need C++20: a usage requirement, so it reaches out-of-tree consumers of sph::libsph.
 target_compile_features(libsph PUBLIC cxx_std_20)

@@ -4,6 +4,7 @@
 // To add a key: add it to the file's schema function below (type, default, description), then read it in
 // the matching extract function. To add a file (as system/solver.yaml was): a schema function, an extract
 // function and one loadFile(...) call in loadCase.
+#include "sph/solver/PressurePreconditioner.hpp"
 #include "sph/io/Case.hpp"
 
 #include "sph/io/Geometry.hpp"
@@ -208,7 +209,9 @@ Schema physicsSchema(int dim) {
 Schema solverSchema() {
   Schema ppe;
   ppe.optional("tolerance", Spec::number().greaterThan(0), 1e-8, "relative residual of the pressure solve")
-      .optional("maxIterations", Spec::integer().greaterThan(0), 2000, "iteration limit of the pressure solve");
+      .optional("maxIterations", Spec::integer().greaterThan(0), 2000, "iteration limit of the pressure solve")
+      .optional("preconditioner", Spec::oneOf(pressurePreconditionerNames()), "ilut",
+                "ilut (Eigen IncompleteLUT) or amg (hypre BoomerAMG: flat iteration counts at large N)");
   Schema shifting;
   shifting.optional("enabled", Spec::boolean(), true, "Fickian particle shifting on/off")
       .optional("A", Spec::number().greaterThan(0), 2.0, "diffusion coefficient D = A h |u| dt")
@@ -541,6 +544,7 @@ void extractSolver(MapView m, SolverSettings& s) {
   const MapView ppe = m.sub("ppe");
   s.ppeTolerance = ppe.num("tolerance", 1e-8);
   s.ppeMaxIterations = int(ppe.integer("maxIterations", 2000));
+  s.ppePreconditioner = ppe.str("preconditioner", "ilut");
   const MapView sh = m.sub("shifting");
   s.shifting.enabled = sh.flag("enabled", true);
   s.shifting.A = sh.num("A", 2.0);

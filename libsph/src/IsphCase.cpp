@@ -66,6 +66,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   if (c.control.deltaT) s.dtFixed = *c.control.deltaT;
   s.ppeTolerance = c.solver.ppeTolerance;
   s.ppeMaxIterations = c.solver.ppeMaxIterations;
+  s.ppePreconditioner = c.solver.ppePreconditioner;
   s.shifting = c.solver.shifting.enabled;
   s.shiftA = c.solver.shifting.A;
   s.shiftR = c.solver.shifting.R;

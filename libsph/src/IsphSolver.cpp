@@ -1,27 +1,111 @@
 // ISPH projection step (see sph/solver/IsphSolver.hpp for the method).
 #include "sph/solver/IsphSolver.hpp"
 #include "sph/operators/PointInterpolation.hpp"
+#include "sph/solver/PressurePreconditioner.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
+#include <algorithm>
 #include <chrono>
 
 namespace sph {
 
 namespace {
 using clk = std::chrono::steady_clock;
-// A + c 1 w^T applied matrix-free (the PPE with its zero-mean constraint; see step 5).
+// A + c s w^T applied matrix-free (the PPE with its zero-mean constraint; see step 5).
 struct ConstrainedOperator {
-  const Eigen::SparseMatrix<double, Eigen::RowMajor>& A;
+  const PpeMatrix& A;
   const Eigen::VectorXd& w;
+  const Eigen::VectorXd& s;
   double c;
   Eigen::Index rows() const { return A.rows(); }
   Eigen::Index cols() const { return A.cols(); }
   Eigen::VectorXd operator*(const Eigen::VectorXd& x) const {
     Eigen::VectorXd y = A * x;
-    y.array() += c * w.dot(x);
+    y += (c * w.dot(x)) * s;
     return y;
   }
 };
+
+// The PPE of step 5, assembled straight into CSR (rows in particle order, columns sorted within each row).
+struct PpeSystem {
+  PpeMatrix A;
+  Eigen::VectorXd b, w, rowSign; // right-hand side, zero-mean weights, -1 on fluid rows and +1 on wall rows
+  double fluidDiagonal = 1;      // mean fluid diagonal: the scale of the wall rows and of the constraint
+};
+
+template <class Ties, class WallRhs, class Volume>
+PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const std::vector<Index>& walls,
+                      const Ties& ties, const Eigen::VectorXd& div, double rhoOverDt, WallRhs wallRhs,
+                      const Volume& volume) {
+  const Index n = lap.rows();
+  PpeSystem sys;
+  std::vector<Index> wallSlot(size_t(n), -1);
+  for (size_t k = 0; k < walls.size(); ++k) wallSlot[size_t(walls[k])] = Index(k);
+  std::vector<int> outer(size_t(n) + 1, 0);
+  for (Index i = 0; i < n; ++i) {
+    const Index k = wallSlot[size_t(i)];
+    const Index len = fluid[size_t(i)] ? lap.end(i) - lap.begin(i) + 1
+                      : k >= 0          ? ties.offset[size_t(k) + 1] - ties.offset[size_t(k)] + 1
+                                        : 1;
+    outer[size_t(i) + 1] = outer[size_t(i)] + int(len);
+  }
+  std::vector<int> inner(size_t(outer.back()));
+  std::vector<double> value(size_t(outer.back()));
+  Eigen::VectorXd diag = Eigen::VectorXd::Zero(n);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    int q = outer[size_t(i)];
+    if (fluid[size_t(i)]) { // -(Laplacian row): off-diagonal -a_ij, diagonal +sum_j a_ij, inserted in column order
+      double d = 0;
+      for (Index p = lap.begin(i); p < lap.end(i); ++p) d += lap.weight(0, p);
+      diag[i] = d;
+      bool placed = false;
+      for (Index p = lap.begin(i); p < lap.end(i); ++p) {
+        if (!placed && lap.neighbour(p) > i) { inner[size_t(q)] = int(i); value[size_t(q++)] = d; placed = true; }
+        inner[size_t(q)] = lap.neighbour(p);
+        value[size_t(q++)] = -lap.weight(0, p);
+      }
+      if (!placed) { inner[size_t(q)] = int(i); value[size_t(q)] = d; }
+    } else { // wall tie p_w - sum psi_wk p_k (unscaled here), sorted by column
+      std::vector<std::pair<int, double>> row{{int(i), 1.0}};
+      const Index k = wallSlot[size_t(i)];
+      if (k >= 0)
+        for (Index t = ties.offset[size_t(k)]; t < ties.offset[size_t(k) + 1]; ++t)
+          row.emplace_back(int(ties.source[size_t(t)]), -ties.weight[size_t(t)]);
+      std::sort(row.begin(), row.end());
+      for (const auto& [j, v] : row) { inner[size_t(q)] = j; value[size_t(q++)] = v; }
+    }
+  }
+  // Serial sums: the same result for every thread count.
+  double fluidDiag = 0, totalVolume = 0;
+  Index nf = 0;
+  sys.w = Eigen::VectorXd::Zero(n);
+  sys.rowSign = Eigen::VectorXd::Ones(n);
+  sys.b = Eigen::VectorXd::Zero(n);
+  double meanB = 0;
+  for (Index i = 0; i < n; ++i)
+    if (fluid[size_t(i)]) {
+      fluidDiag += std::abs(diag[i]);
+      sys.w[i] = volume[i];
+      totalVolume += volume[i];
+      sys.rowSign[i] = -1.0;
+      sys.b[i] = rhoOverDt * div[i];
+      meanB += sys.b[i];
+      ++nf;
+    }
+  fluidDiag = nf > 0 && fluidDiag > 0 ? fluidDiag / double(nf) : 1.0;
+  meanB /= double(std::max<Index>(nf, 1));
+  sys.w /= totalVolume > 0 ? totalVolume : 1.0;
+  sys.fluidDiagonal = fluidDiag;
+  for (Index i = 0; i < n; ++i) {
+    if (fluid[size_t(i)]) { sys.b[i] = -(sys.b[i] - meanB); continue; } // zero-mean, negated with the row
+    for (int q = outer[size_t(i)]; q < outer[size_t(i) + 1]; ++q) value[size_t(q)] *= fluidDiag;
+    const Index k = wallSlot[size_t(i)];
+    sys.b[i] = k >= 0 ? fluidDiag * wallRhs(size_t(k)) : 0.0;
+  }
+  sys.A = Eigen::Map<const PpeMatrix>(n, n, outer.back(), outer.data(), inner.data(), value.data());
+  return sys;
+}
 
 double since(clk::time_point& t) {
   const auto now = clk::now();
@@ -35,11 +119,12 @@ template <int D> struct IsphSolver<D>::Impl {
   std::unique_ptr<Operator<D>> ppeLaplacian, viscousLaplacian, gradient;
   bool sameLaplacian = false;
   std::vector<Index> walls;           // indices of wall particles
-  Eigen::VectorXd pressureGuess;      // warm start
-  using SpMat = Eigen::SparseMatrix<double, Eigen::RowMajor>;
-  Eigen::IncompleteLUT<double> ilut;  // preconditioner, refreshed every ppePreconditionerInterval steps
-  long ilutAge = 1 << 30;
-  int ilutIterations = 0;             // iterations of the first solve after the last refresh
+  Eigen::VectorXd pressureGuess;      // warm start: the last solution, extrapolated linearly in time
+  Eigen::VectorXd lastPressure;       // the last PPE solution
+  double lastDt = 0;
+  std::unique_ptr<PressurePreconditioner> preconditioner; // refreshed every ppePreconditionerInterval steps
+  long preconditionerAge = 1 << 30;
+  int preconditionerIterations = 0;  // iterations of the first solve after the last refresh
 };
 
 template <int D>
@@ -60,8 +145,7 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
   cloud_.scalar("pressure");
   if (s_.shifting) cloud_.vector("shift");
   impl_->pressureGuess = cloud_.scalar("pressure");
-  impl_->ilut.setDroptol(1e-4);
-  impl_->ilut.setFillfactor(3); // measured at 100x100: fill 3 cost 0.88x the time of fill 10 per step
+  impl_->preconditioner = makePressurePreconditioner(s_.ppePreconditioner);
 }
 
 template <int D> IsphSolver<D>::~IsphSolver() = default;
@@ -71,7 +155,7 @@ template <int D> std::vector<std::string> IsphSolver<D>::activeModules() const {
   if (!impl_->walls.empty()) m.push_back("walls(mirror ties in PPE, no-slip extension)");
   m.push_back(s_.viscosity > 0 ? "predictor(viscous: " + s_.viscousLaplacian + ")" : "predictor(inviscid)");
   if (s_.bodyForce.squaredNorm() > 0) m.push_back("bodyForce");
-  m.push_back("ppe(BiCGSTAB+ILUT)");
+  m.push_back("ppe(BiCGSTAB+" + impl_->preconditioner->name() + ")");
   m.push_back("projection");
   if (s_.shifting) m.push_back("shifting(Fickian, A=" + std::to_string(s_.shiftA) + ")");
   return m;
@@ -155,74 +239,57 @@ template <int D> StepInfo IsphSolver<D>::step() {
   const Eigen::VectorXd div = divergence(grad, us);
   info.timings.other += since(t);
 
-  // 5. PPE: fluid rows from the Laplacian stencil, wall rows tie p_w to the mirror-point interpolation
-  Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
-  double meanB = 0;
-  Index nf = 0;
-  for (Index i = 0; i < n; ++i)
-    if (fluid[size_t(i)]) { b[i] = rho / dt * div[i]; meanB += b[i]; ++nf; }
-  meanB /= double(std::max<Index>(nf, 1));
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(size_t(lapP.pairs() + n + ties.source.size()));
+  // 5. PPE: fluid rows from the Laplacian stencil, wall rows tie p_w to the mirror-point interpolation.
   // Null space. Every row sums to zero, so constants are the null space, and the matrix being non-symmetric,
   // a zero-mean right-hand side is only nearly compatible. The system is closed with the zero-mean constraint
-  // as a rank-one term: (A + 1 w^T) p = b, w = fluid volumes / total. Its solution satisfies
-  // A p = b - lambda 1 with lambda = w^T p: the incompatibility is spread uniformly over all equations, as a
-  // Lagrange multiplier would. (Tried and rejected: pinning one fluid particle or one wall tie puts the
-  // incompatibility into one equation and wrecked the flow there; a diagonal shift turned the wall ties into
-  // Robin conditions at fine resolution.) Wall tie rows are scaled by the mean fluid diagonal so that all rows
-  // have the same magnitude.
-  for (Index i = 0; i < n; ++i)
-    if (fluid[size_t(i)]) b[i] -= meanB;
-  lapP.appendTriplets(0, trip, fluid); // fluid rows: exactly the Laplacian stencil (= Stencil::toMatrix rows)
-  for (size_t k = 0; k < walls.size(); ++k) {
-    const Index w = walls[k];
-    trip.emplace_back(w, w, 1.0);
-    for (Index q = ties.offset[k]; q < ties.offset[k + 1]; ++q) trip.emplace_back(w, ties.source[size_t(q)], -ties.weight[size_t(q)]);
-    b[w] = rho * s_.bodyForce.dot(X.x(w) - mirror[k]);
-  }
-  typename Impl::SpMat A(n, n);
-  A.setFromTriplets(trip.begin(), trip.end());
-  double fluidDiag = 0, volume = 0;
-  Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
-  for (Index i = 0; i < n; ++i)
-    if (fluid[size_t(i)]) { fluidDiag += std::abs(A.coeff(i, i)); w[i] = X.volume[i]; volume += X.volume[i]; }
-  fluidDiag /= double(std::max<Index>(nf, 1));
-  w /= volume > 0 ? volume : 1.0;
-  for (Index k : walls) { A.row(k) *= fluidDiag; b[k] *= fluidDiag; }
-  const ConstrainedOperator Ac{A, w, fluidDiag};
+  // as a rank-one term: (A + s w^T) p = b, w = fluid volumes / total, s = the rows' signs times their scale.
+  // Its solution satisfies A p = b - lambda s with lambda = w^T p: the incompatibility is spread uniformly over
+  // all equations, as a Lagrange multiplier would. (Tried and rejected: pinning one fluid particle or one wall
+  // tie puts the incompatibility into one equation and wrecked the flow there; a diagonal shift turned the wall
+  // ties into Robin conditions at fine resolution.) Fluid rows hold -Laplacian (positive diagonal, the sign
+  // algebraic multigrid needs); wall tie rows are scaled by the mean fluid diagonal so that all rows have the
+  // same magnitude.
+  const PpeSystem sys = assemblePpe(lapP, fluid, walls, ties, div, rho / dt,
+                                    [&](size_t k) { return rho * s_.bodyForce.dot(X.x(walls[k]) - mirror[k]); }, X.volume);
+  const Eigen::VectorXd& b = sys.b;
+  const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.fluidDiagonal};
   info.timings.ppeAssembly = since(t);
-  // BiCGSTAB (Eigen's implementation) with an ILUT preconditioner that is reused for several steps: the
-  // particles move by a fraction of dx per step, so last steps' factors stay a good preconditioner. It is
-  // refreshed every ppePreconditionerInterval steps, or when the iteration count doubles.
+  // BiCGSTAB (Eigen's implementation) with a preconditioner (ilut or amg, PressurePreconditioner.hpp) that is
+  // reused for several steps: the particles move by a fraction of dx per step, so an earlier step's
+  // preconditioner stays a good one. It is refreshed every ppePreconditionerInterval steps, or when the
+  // iteration count doubles.
   auto& im = *impl_;
   if (im.pressureGuess.size() != n) im.pressureGuess = Eigen::VectorXd::Zero(n);
-  Eigen::VectorXd pn = im.pressureGuess;
+  Eigen::VectorXd guess = im.pressureGuess;
+  // linear extrapolation in time: measured 6 % fewer iterations on the Re = 100 cavity (12.3 -> 11.5 per step)
+  if (im.lastPressure.size() == n && im.lastDt > 0) // p(t+dt) ~ p + dt/dt_last (p - p_last)
+    guess += (dt / im.lastDt) * (im.pressureGuess - im.lastPressure);
+  Eigen::VectorXd pn = guess;
   if (b.norm() > 0) {
     auto solveOnce = [&](Eigen::VectorXd& x) {
       Eigen::Index iters = s_.ppeMaxIterations;
       double tol = s_.ppeTolerance;
-      const bool ok = Eigen::internal::bicgstab(Ac, b, x, im.ilut, iters, tol);
+      const bool ok = Eigen::internal::bicgstab(Ac, b, x, *im.preconditioner, iters, tol);
       return std::make_pair(ok && tol <= s_.ppeTolerance, int(iters));
     };
     bool fresh = false;
-    if (im.ilutAge >= s_.ppePreconditionerInterval) {
-      im.ilut.compute(A);
-      im.ilutAge = 0;
+    if (im.preconditionerAge >= s_.ppePreconditionerInterval) {
+      im.preconditioner->compute(sys.A);
+      im.preconditionerAge = 0;
       fresh = true;
     }
     auto [ok, iters] = solveOnce(pn);
-    if (!fresh && (!ok || iters > 2 * std::max(im.ilutIterations, 5))) { // stale preconditioner: refresh, retry
-      im.ilut.compute(A);
-      im.ilutAge = 0;
-      pn = im.pressureGuess;
+    if (!fresh && (!ok || iters > 2 * std::max(im.preconditionerIterations, 5))) { // stale: refresh, retry
+      im.preconditioner->compute(sys.A);
+      im.preconditionerAge = 0;
+      pn = guess;
       const auto r = solveOnce(pn);
       ok = r.first;
       iters += r.second;
       fresh = true;
     }
-    if (fresh) im.ilutIterations = iters;
-    ++im.ilutAge;
+    if (fresh) im.preconditionerIterations = iters;
+    ++im.preconditionerAge;
     info.ppeIterations = iters;
     info.ppeResidual = (Ac * pn - b).norm() / b.norm();
     info.ppeConverged = ok || info.ppeResidual <= 10 * s_.ppeTolerance;
@@ -230,11 +297,14 @@ template <int D> StepInfo IsphSolver<D>::step() {
     pn.setZero();
   }
   double meanP = 0;
+  Index nf = 0;
   for (Index i = 0; i < n; ++i)
-    if (fluid[size_t(i)]) meanP += pn[i];
+    if (fluid[size_t(i)]) { meanP += pn[i]; ++nf; }
   pn.array() -= meanP / double(std::max<Index>(nf, 1));
   p = pn;
-  impl_->pressureGuess = pn;
+  im.lastPressure = std::move(im.pressureGuess);
+  im.lastDt = dt;
+  im.pressureGuess = pn;
   info.timings.ppeSolve = since(t);
 
   // 6. projection and move

@@ -146,6 +146,7 @@ struct ShiftingSettings {
 struct SolverSettings {
   double ppeTolerance = 1e-8;
   int ppeMaxIterations = 2000;
+  std::string ppePreconditioner = "ilut";
   ShiftingSettings shifting;
   double viscousNumber = 0.125;        // dt <= viscousNumber h^2 / nu
   double referenceVelocity = 0.0;      // velocity scale for dt before the flow develops (0: from walls)

@@ -12,7 +12,7 @@
 //   4. predictor   u*_i = u_i + dt (nu lap u_i + g)                                  (fluid rows)
 //   5. PPE         sum_k a_ik (p_k - p_i) = (rho/dt) div u*_i                          (fluid rows; a = PPE stencil)
 //                  p_w - sum_k psi_wk p_k = rho g . (x_w - m(w))                        (wall rows: dp/dn = rho g.n)
-//      assembled in one sparse matrix, solved by BiCGSTAB + ILUT (refreshed every few steps) from the previous
+//      assembled in one sparse matrix, solved by BiCGSTAB + ILUT or AMG (refreshed every few steps) from the previous
 //      pressure. Rows sum to zero, so the constant is the null space: the zero-mean constraint closes the system
 //      as a rank-one term (A + 1 w^T) p = b (w = fluid volume fractions), which spreads the incompatibility of
 //      the non-symmetric system uniformly, like a Lagrange multiplier.
@@ -40,7 +40,8 @@ template <int D> struct IsphSettings {
   double cfl = 0.2, viscousNumber = 0.125, dtMax = 1e300, dtFixed = 0.0, referenceVelocity = 0.0;
   double ppeTolerance = 1e-8;
   int ppeMaxIterations = 2000;
-  int ppePreconditionerInterval = 10; // steps between ILUT refreshes (also refreshed when iterations double)
+  std::string ppePreconditioner = "ilut"; // ilut or amg (sph/solver/PressurePreconditioner.hpp)
+  int ppePreconditionerInterval = 10; // steps between preconditioner refreshes (also when iterations double)
   bool shifting = true;
   double shiftA = 2.0, shiftR = 0.2, shiftN = 4.0, maxShift = 0.1;
   Box<D> domain; // walls are the non-periodic faces of this box
