@@ -8,6 +8,7 @@
 #include "sph/io/Case.hpp"
 #include "sph/solver/IsphCase.hpp"
 
+#include "../support/CaseCopy.hpp"
 #include "../support/StaticRegistry.hpp"
 
 #include <gtest/gtest.h>
@@ -25,20 +26,10 @@ namespace {
 
 const Registry& registry() { return staticRegistry(); }
 
-// Copy cases/<name> to the build tree, drop generated output, optionally override one controlDict line.
 fs::path freshCopy(const std::string& name, const std::string& endTime = "") {
-  const fs::path src = fs::path(SPH_SOURCE_DIR) / "cases" / name, dst = fs::path(SPH_BINARY_DIR) / "regression" / name;
-  fs::remove_all(dst);
-  fs::create_directories(dst);
-  for (const char* sub : {"system", "constant"}) fs::copy(src / sub, dst / sub, fs::copy_options::recursive);
-  if (!endTime.empty()) {
-    std::ifstream in(dst / "system/controlDict.yaml");
-    std::stringstream out;
-    for (std::string l; std::getline(in, l);) out << (l.rfind("endTime:", 0) == 0 ? "endTime: " + endTime : l) << "\n";
-    in.close();
-    std::ofstream(dst / "system/controlDict.yaml") << out.str();
-  }
-  return dst;
+  test::CaseOverrides o;
+  if (!endTime.empty()) o["system/controlDict.yaml"]["endTime"] = "endTime: " + endTime;
+  return test::caseCopy(name, "regression/" + name, o);
 }
 
 struct Deviation {
