@@ -1,6 +1,7 @@
 // sphRun: run a libsph case directory.
 //
-//   sphRun -case DIR [--validate] [-threads N] [--no-progress]
+//   sphRun -case DIR [--validate] [-threads N] [--no-progress] [-endTime T] [--restart [--force-restart]]
+//   sphRun -case DIR --check-output
 //   sphRun --list-plugins
 //   sphRun --help | --help-case
 //
@@ -8,13 +9,18 @@
 // controlDict.libs (by ID, from the plugin search path), makes sure every model the case names is registered
 // (loading sphplugin_<name>.so or the whole search path when needed), checks each model name against the
 // registry with its kind, and then runs the application: `operators` (sph/io/OperatorPipeline.hpp) or `isph`
-// (sph/solver/IsphCase.hpp). Exit codes: 0 success, 1 bad input (every problem printed as
-// file:line:col: key: message), 2 internal error.
+// (sph/solver/IsphCase.hpp). SIGTERM and SIGINT ask an isph run to stop cleanly (sph/io/StopRequest.hpp).
+// --check-output reads the newest checkpoint and every file listed in VTK/*.pvd back (after a crash or kill -9).
+// Exit codes: 0 success (also after a requested stop), 1 bad input or failed health check (every problem
+// printed as file:line:col: key: message), 2 internal error.
 #include "sph/core/Version.hpp"
 #include "sph/io/Case.hpp"
+#include "sph/io/Checkpoint.hpp"
 #include "sph/io/Geometry.hpp"
 #include "sph/io/OperatorPipeline.hpp"
 #include "sph/io/RunOptions.hpp"
+#include "sph/io/StopRequest.hpp"
+#include "sph/io/VtkWriter.hpp"
 #include "sph/plugin/PluginLoader.hpp"
 #include "sph/solver/IsphCase.hpp"
 
@@ -33,7 +39,8 @@ using namespace sph;
 namespace {
 
 const char* kUsage =
-    "usage: sphRun -case DIR [--validate] [-threads N] [--no-progress]\n"
+    "usage: sphRun -case DIR [--validate] [-threads N] [--no-progress] [-endTime T] [--restart [--force-restart]]\n"
+    "       sphRun -case DIR --check-output\n"
     "       sphRun --list-plugins\n"
     "       sphRun --help | --help-case\n"
     "\n"
@@ -41,17 +48,25 @@ const char* kUsage =
     "  --validate       load and check everything (case files, plugins, model names, particles), run nothing\n"
     "  -threads N       OpenMP threads (default: controlDict.threads; 0 = all hardware threads)\n"
     "  --no-progress    no progress lines\n"
-    "  -endTime T       run to time T instead of controlDict.endTime (a shorter run of the same case)\n"
+    "  -endTime T       run to time T instead of controlDict.endTime (a shorter or, with --restart, longer run)\n"
+    "  --restart        continue from the newest intact checkpoint in DIR/checkpoints (a corrupt one is skipped\n"
+    "                   with a message); refused when the configuration or plugin set changed since\n"
+    "  --force-restart  with --restart: continue even though the configuration or plugin set changed\n"
+    "  --check-output   read back the newest checkpoint and every file listed in DIR/VTK/*.pvd; exit 0 if all read\n"
     "  --list-plugins   load every plugin on the search path and describe its models\n"
     "  --help-case      reference of every case-file key (type, range, default)\n"
     "  --help           this text\n"
     "Options may be written with one or two dashes. Plugins are searched in $SPH_PLUGIN_PATH (colon separated),\n"
     "then <sphRun dir>/../lib/sph/plugins.\n"
-    "Output: <case>/VTK/<caseName>.pvd (+ .vtp files), <case>/postProcessing/ (resolved configuration, probes).\n";
+    "Output: <case>/VTK/<caseName>.pvd (+ .vtp files), <case>/postProcessing/ (resolved configuration, probes).\n"
+    "isph runs write checkpoints to <case>/checkpoints/ (controlDict.checkpoint: {interval: T | steps: N, keep: K};\n"
+    "always one at the end). SIGTERM, SIGINT or a file <case>/stop make a run write a checkpoint within a few\n"
+    "steps, write its final output and exit 0; continue it with --restart (bit for bit the uninterrupted run).\n";
 
 struct Options {
   std::string caseDir;
   bool validate = false, listPlugins = false, help = false, helpCase = false, progress = true;
+  bool restart = false, forceRestart = false, checkOutput = false;
   int threads = 0;
   double endTime = -1; // < 0: controlDict.endTime
 };
@@ -71,6 +86,9 @@ Options parseArgs(int argc, char** argv) {
     else if (k == "-help" || k == "-h") o.help = true;
     else if (k == "-help-case" || k == "-helpCase") o.helpCase = true;
     else if (k == "-no-progress" || k == "-noProgress") o.progress = false;
+    else if (k == "-restart") o.restart = true;
+    else if (k == "-force-restart" || k == "-forceRestart") o.forceRestart = true;
+    else if (k == "-check-output" || k == "-checkOutput") o.checkOutput = true;
     else if (k == "-endTime") {
       const std::string v = value(a, argv[a]);
       std::size_t used = 0;
@@ -101,7 +119,39 @@ Options parseArgs(int argc, char** argv) {
       throw UserError("unexpected argument '" + std::string(argv[a]) + "'", "the case directory is given with -case DIR");
     }
   }
+  if (o.forceRestart && !o.restart) throw UserError("option --force-restart needs --restart", "see sphRun --help");
   return o;
+}
+
+// --check-output: the newest checkpoint and every .pvd entry read back.
+template <int D> int checkOutput(const Case& c) {
+  int bad = 0;
+  const CheckpointDirectory dir(c.path("checkpoints"), 1);
+  if (dir.list().empty()) {
+    std::cout << "checkpoints: none in " << dir.directory() << "\n";
+  } else {
+    try {
+      const auto [path, ck] = dir.newestValid(std::cout);
+      decodeParticles<D>(ck.block("particles", path), path);
+      std::cout << "checkpoint OK: " << path << "\n";
+    } catch (const UserError& e) {
+      std::cerr << "sphRun: " << e.what() << "\n";
+      ++bad;
+    }
+  }
+  std::error_code ec;
+  for (const auto& f : fs::directory_iterator(c.path("VTK"), ec)) {
+    if (f.path().extension() != ".pvd") continue;
+    try {
+      const auto entries = readPvdEntries(f.path().string());
+      for (const auto& [t, file] : entries) readVtpParticles<D>((f.path().parent_path() / file).string());
+      std::cout << "collection OK: " << f.path().string() << " (" << entries.size() << " files read)\n";
+    } catch (const UserError& e) {
+      std::cerr << "sphRun: " << e.what() << "\n";
+      ++bad;
+    }
+  }
+  return bad ? 1 : 0;
 }
 
 // Plugin IDs (sphplugin_<ID>.so) available on the search path, for "not found" hints.
@@ -259,6 +309,7 @@ int run(const Options& o) {
     std::cout << "endTime " << o.endTime << " (from the command line; controlDict says " << c.control.endTime << ")\n";
     c.control.endTime = o.endTime;
   }
+  if (o.checkOutput) return c.dimension() == 2 ? checkOutput<2>(c) : checkOutput<3>(c);
   std::vector<UserError> errors;
   loadCasePlugins(c, loader, registry, errors);
   if (errors.empty() && c.control.application == Application::Operators) checkOperatorPipeline(c, registry, errors);
@@ -284,6 +335,12 @@ int run(const Options& o) {
   ro.threads = threads;
   ro.progress = o.progress && c.control.progress;
   ro.log = &std::cout;
+  ro.restart = o.restart;
+  ro.forceRestart = o.forceRestart;
+  if (o.restart && c.control.application != Application::Isph)
+    throw UserError("option --restart: application " + std::string(applicationName(c.control.application)) +
+                    " has no checkpoints", "only isph runs can be restarted");
+  installStopSignalHandlers();
   if (c.control.application == Application::Isph) runIsphCase(c, registry, ro);
   else runOperatorPipeline(c, registry, ro);
   return 0;

@@ -1,4 +1,5 @@
 configure_file(include/sph/core/Version.hpp.in ${CMAKE_BINARY_DIR}/generated/sph/core/Version.hpp @ONLY)
+find_package(ZLIB REQUIRED) # crc32 of checkpoint blocks (VTK links zlib too)
 file(GLOB_RECURSE SPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(libsph SHARED ${SPH_SOURCES})
 set_target_properties(libsph PROPERTIES OUTPUT_NAME sph EXPORT_NAME libsph)
@@ -7,7 +8,7 @@ target_include_directories(libsph PUBLIC
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(libsph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE nanoflann::nanoflann yaml-cpp PkgConfig::MUPARSER ${VTK_LIBRARIES} ${CMAKE_DL_LIBS})
+  PRIVATE nanoflann::nanoflann yaml-cpp PkgConfig::MUPARSER ZLIB::ZLIB ${VTK_LIBRARIES} ${CMAKE_DL_LIBS})
 target_compile_options(libsph PRIVATE -Wall -Wextra)
 # The public headers need C++20: a usage requirement, so it reaches out-of-tree consumers of sph::libsph.
 target_compile_features(libsph PUBLIC cxx_std_20)

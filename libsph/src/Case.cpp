@@ -124,6 +124,10 @@ Spec::Check expressionCheck(int dim) {
 // ---- schemas ----------------------------------------------------------------------------------------------
 
 Schema controlSchema() {
+  Schema checkpoint;
+  checkpoint.optional("interval", Spec::number().greaterThan(0), "simulation time between checkpoints (default: none)")
+      .optional("steps", Spec::integer().atLeast(1), "steps between checkpoints (default: none)")
+      .optional("keep", Spec::integer().atLeast(1), 3, "how many of the newest checkpoints are kept");
   Schema s;
   s.optional("application", Spec::oneOf(applicationNames()), "operators", "what to run: operator evaluation or the ISPH solver")
       .required("dimension", Spec::integer().atLeast(2).atMost(3), "space dimension, 2 or 3")
@@ -135,7 +139,9 @@ Schema controlSchema() {
       .optional("threads", Spec::integer().atLeast(0), 0, "worker threads, 0 = all")
       .optional("libs", Spec::listOf(Spec::string()), std::vector<std::string>{}, "plugin ids to load")
       .optional("writeFields", Spec::listOf(Spec::string()), std::vector<std::string>{}, "fields to write")
-      .optional("progress", Spec::boolean(), true, "print progress");
+      .optional("progress", Spec::boolean(), true, "print progress")
+      .optional("checkpoint", Spec::mapping(checkpoint), YAML::Node(YAML::NodeType::Map),
+                "isph checkpoints in <case>/checkpoints (one is also written at the end and on a stop)");
   return s;
 }
 
@@ -362,6 +368,10 @@ void extractControl(MapView m, ControlSettings& c, Errors& errors) {
         c.writeFieldsWhere.push_back(yaml::locate(wf[i], m.file, m.keyOf("writeFields") + "[" + std::to_string(i) + "]"));
       }
   c.progress = m.flag("progress", true);
+  const MapView cp = m.sub("checkpoint");
+  c.checkpoint.interval = cp.optNum("interval");
+  if (cp.has("steps")) c.checkpoint.steps = cp.integer("steps", 1);
+  c.checkpoint.keep = int(cp.integer("keep", 3));
 }
 
 void extractSchemes(MapView m, SchemeSettings& s, Errors& errors) {

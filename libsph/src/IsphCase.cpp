@@ -1,7 +1,12 @@
 // The `isph` application (see sph/solver/IsphCase.hpp).
 #include "sph/solver/IsphCase.hpp"
+#include "sph/core/Version.hpp"
+#include "sph/io/Checkpoint.hpp"
 #include "sph/io/Geometry.hpp"
+#include "sph/io/RunIdentity.hpp"
+#include "sph/io/StopRequest.hpp"
 #include "sph/io/VtkWriter.hpp"
+#include "sph/solver/HealthGuard.hpp"
 #include "sph/solver/IsphSolver.hpp"
 #include "sph/solver/LineSampler.hpp"
 
@@ -10,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <omp.h>
 #include <unistd.h>
 
@@ -26,6 +32,67 @@ std::string hms(double s) {
   return b;
 }
 
+// What the driver carries from step to step besides the solver (part of every checkpoint, block "run").
+struct DriverState {
+  double nextWrite = 0, nextCheckpoint = 0; // next scheduled output and checkpoint times
+  double keAtLastWrite = 0, lastRel = -1;   // steady-state test
+  bool checkpointPending = false;           // scheduled, waiting for a preconditioner rebuild boundary
+  long vtkFiles = 0;
+  std::vector<std::pair<double, std::string>> pvdEntries;
+  std::uint64_t logBytes = 0; // length of postProcessing/log.csv
+  StepTimings total;
+  double wallBefore = 0; // wall seconds of the runs before a restart
+
+  std::string encode() const {
+    ByteWriter w;
+    w.f64(nextWrite).f64(nextCheckpoint).f64(keAtLastWrite).f64(lastRel).u32(checkpointPending).i64(vtkFiles);
+    w.u64(pvdEntries.size());
+    for (const auto& [t, f] : pvdEntries) w.f64(t).str(f);
+    w.u64(logBytes);
+    for (double x : {total.neighbours, total.stencils, total.walls, total.ppeAssembly, total.ppeSolve, total.shifting, total.other})
+      w.f64(x);
+    w.f64(wallBefore);
+    return w.take();
+  }
+  static DriverState decode(std::string_view bytes, const std::string& source) {
+    ByteReader r(bytes, source + ": block 'run'");
+    DriverState d;
+    d.nextWrite = r.f64(), d.nextCheckpoint = r.f64(), d.keAtLastWrite = r.f64(), d.lastRel = r.f64();
+    d.checkpointPending = r.u32() != 0;
+    d.vtkFiles = r.i64();
+    const std::uint64_t n = r.u64();
+    if (n > r.remaining() / 12) r.fail("corrupt .pvd entry count");
+    for (std::uint64_t k = 0; k < n; ++k) {
+      const double t = r.f64();
+      d.pvdEntries.emplace_back(t, r.str());
+    }
+    d.logBytes = r.u64();
+    for (double* x : {&d.total.neighbours, &d.total.stencils, &d.total.walls, &d.total.ppeAssembly, &d.total.ppeSolve,
+                      &d.total.shifting, &d.total.other})
+      *x = r.f64();
+    d.wallBefore = r.f64();
+    r.expectEnd();
+    return d;
+  }
+};
+
+template <int D> std::string encodeCarried(const typename IsphSolver<D>::CarriedState& s) {
+  ByteWriter w;
+  w.f64(s.time).i64(s.step).vec(s.pressureGuess).i64(s.preconditionerAge).u32(std::uint32_t(s.preconditionerIterations));
+  return w.take();
+}
+template <int D> typename IsphSolver<D>::CarriedState decodeCarried(std::string_view bytes, const std::string& source) {
+  ByteReader r(bytes, source + ": block 'solver'");
+  typename IsphSolver<D>::CarriedState s;
+  s.time = r.f64();
+  s.step = r.i64();
+  s.pressureGuess = r.vec();
+  s.preconditionerAge = r.i64();
+  s.preconditionerIterations = int(r.u32());
+  r.expectEnd();
+  return s;
+}
+
 template <int D> void run(const Case& c, const Registry& reg, const RunOptions& o) {
   std::ostream& log = *o.log;
   const auto wallStart = std::chrono::steady_clock::now();
@@ -33,6 +100,39 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   ParticleCloud<D> cloud = buildParticles<D>(c);
   evaluateFields<D>(c, cloud, c.control.startTime);
   cloud.vector("velocity"); // zero unless physics.fields gives an initial velocity
+
+  // Restart: the newest intact checkpoint, refused when the configuration or plugin set changed.
+  const RunIdentity identity = runIdentity(
+      c, reg, {c.schemes.laplacian.value, c.schemes.viscousLaplacian.value.empty() ? c.schemes.laplacian.value
+                                                                                    : c.schemes.viscousLaplacian.value,
+               c.schemes.gradient.value});
+  CheckpointDirectory checkpoints(c.path("checkpoints"), c.control.checkpoint.keep);
+  std::optional<Checkpoint> resumed;
+  std::string resumedPath;
+  if (o.restart) {
+    auto [path, ck] = checkpoints.newestValid(log);
+    const std::string source = "checkpoint '" + path + "'";
+    const RunIdentity then{ck.block("configuration", source), ck.header.plugins};
+    if (then.configurationHash() != ck.header.configurationHash)
+      throw UserError(source + ": configuration block does not match the header hash (corrupt)");
+    const std::string why = identityMismatch(then, identity);
+    if (!why.empty() && !o.forceRestart)
+      throw UserError("cannot restart from " + source + ": " + why,
+                      "restore the old settings, run without --restart to start afresh, or add --force-restart");
+    if (!why.empty()) log << "restart: forced (--force-restart) although " << why << "\n";
+    ParticleCloud<D> saved = decodeParticles<D>(ck.block("particles", source), source);
+    if (saved.size() != cloud.size())
+      throw UserError(source + ": " + std::to_string(saved.size()) + " particles, the case builds " +
+                      std::to_string(cloud.size()), "the geometry changed; run without --restart");
+    cloud = std::move(saved);
+    log << "restart: from " << path << " (libsph " << ck.header.libsphVersion << ")\n";
+    resumed = std::move(ck);
+    resumedPath = path;
+  } else {
+    const auto old = checkpoints.list();
+    for (const auto& f : old) fs::remove(f);
+    if (!old.empty()) log << "isph: removed " << old.size() << " checkpoints of an earlier run (use --restart to continue one)\n";
+  }
 
   // fluid / wall roles from the marker types
   std::vector<char> isFluid(size_t(cloud.size()));
@@ -78,6 +178,22 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
 
   IsphSolver<D> solver(reg, s, cloud, isFluid, wallVelocity);
   solver.setTime(c.control.startTime, 0);
+  const double t0 = c.control.startTime, tEnd = c.control.endTime;
+  const double writeEvery = c.control.writeInterval ? *c.control.writeInterval : (tEnd - t0);
+  const auto& cpc = c.control.checkpoint;
+  DriverState st;
+  st.nextWrite = t0 + writeEvery;
+  st.nextCheckpoint = cpc.interval ? t0 + *cpc.interval : 0.0;
+  st.keAtLastWrite = solver.kineticEnergy();
+  if (resumed) {
+    const std::string source = "checkpoint '" + resumedPath + "'";
+    solver.setCarriedState(decodeCarried<D>(resumed->block("solver", source), source));
+    st = DriverState::decode(resumed->block("run", source), source);
+  }
+  const double tResume = solver.time(), wallBefore = st.wallBefore;
+  auto wallSeconds = [&] { // of this run and the ones it continues
+    return wallBefore + std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  };
   log << "isph: " << D << "D, " << cloud.size() << " particles (" << nFluid << " fluid, " << cloud.size() - nFluid
       << " wall), dx " << s.dx << ", h " << s.hOverDx * s.dx << ", kernel " << c.schemes.kernelName << ", "
       << omp_get_max_threads() << " threads\n";
@@ -86,6 +202,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   log << "\n";
   for (const auto* name : {&s.ppeLaplacian, &s.viscousLaplacian, &s.gradient})
     log << "isph: model " << *name << " from " << reg.find(*name).library << "\n";
+  if (resumed) log << "isph: continuing at step " << solver.stepCount() << ", t = " << tResume << "\n";
 
   const std::string caseName = fs::path(c.dir).lexically_normal().filename().string().empty()
                                    ? fs::path(c.dir).lexically_normal().parent_path().filename().string()
@@ -112,78 +229,128 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   }
   LineSampler<D> sampler(c, s.hOverDx * s.dx);
   fs::create_directories(c.path("postProcessing"));
-  std::ofstream steplog(c.path("postProcessing/log.csv"));
-  steplog << "step,time,dt,kinetic_energy,max_speed,ppe_iterations,ppe_residual,ill_conditioned_rows,wall_reflections,seconds\n";
+  const std::string logPath = c.path("postProcessing/log.csv");
+  std::ofstream steplog;
+  {
+    std::error_code ec;
+    const auto size = fs::file_size(logPath, ec);
+    if (resumed && !ec && size >= st.logBytes) { // drop the rows of steps after the checkpoint
+      fs::resize_file(logPath, st.logBytes);
+      steplog.open(logPath, std::ios::app);
+    } else {
+      if (resumed) log << "restart: " << logPath << " is missing or shorter than at the checkpoint; it restarts here\n";
+      steplog.open(logPath, std::ios::trunc);
+      steplog << "step,time,dt,kinetic_energy,max_speed,ppe_iterations,ppe_residual,ill_conditioned_rows,wall_reflections,seconds\n";
+    }
+  }
 
-  const double t0 = c.control.startTime, tEnd = c.control.endTime;
-  const double writeEvery = c.control.writeInterval ? *c.control.writeInterval : (tEnd - t0);
-  double nextWrite = t0 + writeEvery;
   auto output = [&](double t) {
     vtk.write(t, cloud, fields);
     sampler.write(t, cloud);
   };
-  output(t0);
+  if (resumed) vtk.resume(st.vtkFiles, st.pvdEntries); // the .pvd lists what the checkpoint's run had written
+  else output(t0);
+
+  // Checkpoints. One is due by schedule (controlDict.checkpoint.interval / steps), on a stop request and at the
+  // end. A scheduled or stop checkpoint is taken at the first step boundary where the solver rebuilds its PPE
+  // preconditioner anyway (at most ppePreconditionerInterval steps later), so that a restart from it, which
+  // must rebuild the preconditioner, takes exactly the steps of the uninterrupted run.
+  std::string lastCheckpoint = resumed ? resumedPath : std::string();
+  long lastCheckpointStep = resumed ? solver.stepCount() : -1;
+  auto writeCheckpointNow = [&](const std::string& why) {
+    const auto start = std::chrono::steady_clock::now();
+    steplog.flush();
+    st.vtkFiles = vtk.filesWritten();
+    st.pvdEntries = vtk.collection().entries();
+    st.logBytes = std::uint64_t(steplog.tellp());
+    st.wallBefore = wallSeconds();
+    Checkpoint ck;
+    ck.header.libsphVersion = SPH_VERSION_STRING;
+    ck.header.configurationHash = identity.configurationHash();
+    ck.header.plugins = identity.plugins;
+    ck.add("configuration", identity.configuration);
+    ck.add("particles", encodeParticles<D>(cloud));
+    ck.add("solver", encodeCarried<D>(solver.carriedState()));
+    ck.add("run", st.encode());
+    lastCheckpoint = checkpoints.write(solver.stepCount(), ck);
+    lastCheckpointStep = solver.stepCount();
+    std::error_code ec;
+    const auto bytes = fs::file_size(lastCheckpoint, ec);
+    log << (o.progress && isatty(fileno(stdout)) ? "\n" : "") << "isph: checkpoint " << lastCheckpoint << " (" << why
+        << ", step " << solver.stepCount() << ", t = " << solver.time() << ", " << bytes << " bytes, "
+        << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s)\n";
+  };
+
+  const auto [minNb, maxNb] = defaultNeighbourBounds<D>(
+      withKernel(s.kernel, [&](auto tag) { return KernelEval<decltype(tag), D>(s.hOverDx * s.dx).radius(); }), s.dx);
+  HealthLimits limits;
+  limits.maxSpeed = Uref > 0 ? c.solver.maxSpeedFactor * Uref : 0.0;
+  limits.minNeighbours = minNb;
+  limits.maxNeighbours = maxNb;
+  limits.spacing = s.dx;
 
   const bool tty = o.progress && isatty(fileno(stdout));
-  StepTimings total;
-  double keAtLastWrite = solver.kineticEnergy(), lastRel = -1;
   bool steady = false;
-  long lastPrint = 0;
+  std::string stopWhy;
+  long stopWaited = 0;
+  long lastPrint = solver.stepCount();
   auto lastPrintTime = std::chrono::steady_clock::now();
   while (solver.time() < tEnd - 1e-12 * std::max(1.0, std::abs(tEnd))) {
     const auto ts = std::chrono::steady_clock::now();
     StepInfo info = solver.step();
-    total += info.timings;
+    st.total += info.timings;
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     steplog << info.step << ',' << info.time << ',' << info.dt << ',' << info.kineticEnergy << ',' << info.maxSpeed << ','
             << info.ppeIterations << ',' << info.ppeResidual << ',' << info.illConditionedRows << ','
             << info.wallReflections << ',' << secs << '\n';
 
-    // health guard
-    std::string bad;
-    std::vector<Index> offenders;
-    const auto& vel = cloud.vector("velocity");
-    for (Index i = 0; i < cloud.size(); ++i) {
-      if (!isFluid[size_t(i)]) continue;
-      const double sp = vel.row(i).norm();
-      if (!std::isfinite(sp) || !std::isfinite(cloud.scalar("pressure")[i]) || !cloud.x(i).allFinite() ||
-          (Uref > 0 && sp > c.solver.maxSpeedFactor * Uref))
-        offenders.push_back(i);
-    }
-    if (!offenders.empty()) bad = "velocity";
-    else if (!std::isfinite(info.kineticEnergy)) bad = "kinetic energy";
-    else if (!info.ppeConverged && info.ppeResidual > 1e-3) bad = "pressure (PPE did not converge)";
-    if (!bad.empty()) {
+    const HealthVerdict health = checkHealth<D>(cloud, isFluid, s.domain, info, limits);
+    if (!health.healthy()) {
+      steplog.flush();
       auto& flag = cloud.scalar("offending");
       flag.setZero();
-      for (auto i : offenders) flag[i] = 1;
+      for (auto i : health.offenders) flag[i] = 1;
       std::vector<std::string> f = fields;
       f.push_back("offending");
       writeVtp<D>(c.path("VTK/crash.vtp"), cloud, f);
-      std::ostringstream m;
-      m << "step " << info.step << " (t = " << info.time << "): " << bad << " is not healthy";
-      if (!offenders.empty())
-        m << " at particle " << offenders.front() << " (x = " << cloud.x(offenders.front()).transpose() << ", |u| = "
-          << vel.row(offenders.front()).norm() << ")" << " and " << offenders.size() - 1 << " more";
-      else m << " (PPE residual " << info.ppeResidual << " after " << info.ppeIterations << " iterations)";
-      throw UserError(m.str(), "crash snapshot written to VTK/crash.vtp; try a smaller cfl or deltaT");
+      throw UserError(health.message, "crash snapshot VTK/crash.vtp; " +
+                                          (lastCheckpoint.empty() ? std::string("no checkpoint was written yet")
+                                                                  : "last good checkpoint " + lastCheckpoint + " kept") +
+                                          "; try a smaller cfl or deltaT");
     }
 
-    if (info.time >= nextWrite - 1e-9 * writeEvery) {
+    if (info.time >= st.nextWrite - 1e-9 * writeEvery) {
       output(info.time);
-      nextWrite += writeEvery;
+      st.nextWrite += writeEvery;
       const double ke = info.kineticEnergy;
-      lastRel = ke > 0 ? std::abs(ke - keAtLastWrite) / ke : 0.0;
-      keAtLastWrite = ke;
-      if (c.solver.steadyStateTolerance > 0 && lastRel < c.solver.steadyStateTolerance && info.time > t0 + writeEvery) {
+      st.lastRel = ke > 0 ? std::abs(ke - st.keAtLastWrite) / ke : 0.0;
+      st.keAtLastWrite = ke;
+      if (c.solver.steadyStateTolerance > 0 && st.lastRel < c.solver.steadyStateTolerance && info.time > t0 + writeEvery) {
         log << (tty ? "\n" : "") << "isph: steady state at t = " << info.time << " (relative kinetic-energy change "
-            << lastRel << " over one write interval)\n";
+            << st.lastRel << " over one write interval)\n";
         steady = true;
         break;
       }
     }
+
+    if (cpc.interval && info.time >= st.nextCheckpoint - 1e-9 * *cpc.interval) {
+      st.checkpointPending = true;
+      while (st.nextCheckpoint <= info.time + 1e-9 * *cpc.interval) st.nextCheckpoint += *cpc.interval;
+    }
+    if (cpc.steps && info.step % *cpc.steps == 0) st.checkpointPending = true;
+    const bool boundary = solver.preconditionerRebuildDue();
+    if (stopWhy.empty()) stopWhy = stopReason(c.dir);
+    if (!stopWhy.empty() && (boundary || ++stopWaited > s.ppePreconditionerInterval)) {
+      if (boundary) st.checkpointPending = false; // the stop checkpoint stands for a scheduled one here
+      break;
+    }
+    if (st.checkpointPending && boundary) {
+      st.checkpointPending = false;
+      writeCheckpointNow("scheduled");
+    }
+
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
-    const double eta = (info.time > t0) ? elapsed * (tEnd - info.time) / (info.time - t0) : 0.0;
+    const double eta = (info.time > tResume) ? elapsed * (tEnd - info.time) / (info.time - tResume) : 0.0;
     const bool printNow = tty ? std::chrono::duration<double>(std::chrono::steady_clock::now() - lastPrintTime).count() > 0.2
                               : (o.progress && (info.step - lastPrint >= 500 || info.time >= tEnd - 1e-12));
     if (printNow) {
@@ -198,10 +365,20 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     }
   }
   if (tty) log << "\n";
+  const bool stopped = !stopWhy.empty();
+  if (lastCheckpointStep != solver.stepCount())
+    writeCheckpointNow(stopped ? "stop: " + stopWhy : std::string(steady ? "steady state" : "end of run"));
+  if (stopped && stopWhy == "stop file") {
+    std::error_code ec;
+    fs::remove(stopFilePath(c.dir), ec);
+  }
+  // A final output that is not on the write schedule comes after the checkpoint: a continued run does not have it.
   if (vtk.collection().entries().empty() || vtk.collection().entries().back().first < solver.time() - 1e-12)
     output(solver.time());
+  steplog.flush();
 
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  const StepTimings& total = st.total;
+  const double wall = wallSeconds();
   {
     std::ofstream t(c.path("postProcessing/timings.csv"));
     t << "module,seconds\nneighbours," << total.neighbours << "\nstencils," << total.stencils << "\nwalls," << total.walls
@@ -229,8 +406,10 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
       if (std::system(cmd.c_str()) != 0) log << "isph: plotting skipped (" << script.string() << " failed)\n";
     }
   }
+  if (stopped)
+    log << "isph: stopped (" << stopWhy << ") at step " << solver.stepCount() << ", t = " << solver.time()
+        << "; continue with: sphRun -case " << c.dir << " --restart\n";
 }
-
 } // namespace
 
 void runIsphCase(const Case& c, const Registry& reg, const RunOptions& o) {

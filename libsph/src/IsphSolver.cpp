@@ -109,6 +109,8 @@ template <int D> StepInfo IsphSolver<D>::step() {
 
   // 1. neighbours and stencils
   const auto nl = buildNeighbourList<D>(X, s_.domain, {s_.kernel, h, s_.backend});
+  info.neighbourCount.resize(size_t(n));
+  for (Index i = 0; i < n; ++i) info.neighbourCount[size_t(i)] = int(nl.count(i));
   info.timings.neighbours = since(t);
   const Stencil lapP = impl_->ppeLaplacian->build(X, nl);
   const Stencil lapVOwn = impl_->sameLaplacian ? Stencil() : impl_->viscousLaplacian->build(X, nl);
@@ -316,6 +318,23 @@ template <int D> StepInfo IsphSolver<D>::step() {
   info.maxSpeed = ms;
   info.timings.other += since(t);
   return info;
+}
+
+template <int D> typename IsphSolver<D>::CarriedState IsphSolver<D>::carriedState() const {
+  return {time_, step_, impl_->pressureGuess, impl_->ilutAge, impl_->ilutIterations};
+}
+
+template <int D> void IsphSolver<D>::setCarriedState(const CarriedState& st) {
+  SPH_CHECK(st.pressureGuess.size() == cloud_.size(), "carried pressure guess size");
+  time_ = st.time;
+  step_ = st.step;
+  impl_->pressureGuess = st.pressureGuess;
+  impl_->ilutAge = std::max<long>(st.preconditionerAge, s_.ppePreconditionerInterval); // no factors yet: rebuild
+  impl_->ilutIterations = st.preconditionerIterations;
+}
+
+template <int D> bool IsphSolver<D>::preconditionerRebuildDue() const {
+  return impl_->ilutAge >= s_.ppePreconditionerInterval;
 }
 
 template class IsphSolver<2>;

@@ -19,6 +19,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -262,6 +264,11 @@ void PvdCollection::add(double time, const std::string& vtpFileName) {
   }
 }
 
+void PvdCollection::reset(std::vector<std::pair<double, std::string>> entries) {
+  entries_ = std::move(entries);
+  rewrite();
+}
+
 void PvdCollection::rewrite() const {
   const std::string p = path(), tmp = p + ".tmp";
   {
@@ -285,6 +292,39 @@ void PvdCollection::rewrite() const {
   commit(tmp, p);
 }
 
+std::vector<std::pair<double, std::string>> readPvdEntries(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw UserError("cannot read '" + path + "': no such file");
+  std::vector<std::pair<double, std::string>> entries;
+  bool closed = false;
+  auto attribute = [](const std::string& line, const std::string& name) -> std::optional<std::string> {
+    const auto k = line.find(" " + name + "=\"");
+    if (k == std::string::npos) return std::nullopt;
+    const auto b = k + name.size() + 3, e = line.find('"', b);
+    if (e == std::string::npos) return std::nullopt;
+    return line.substr(b, e - b);
+  };
+  for (std::string line; std::getline(f, line);) {
+    if (line.find("</VTKFile>") != std::string::npos) closed = true;
+    if (line.find("<DataSet") == std::string::npos) continue;
+    const auto t = attribute(line, "timestep"), file = attribute(line, "file");
+    double time = 0;
+    if (!t || !file || std::from_chars(t->data(), t->data() + t->size(), time).ec != std::errc())
+      throw UserError("cannot read '" + path + "': malformed DataSet entry", line);
+    std::string name;
+    for (size_t i = 0; i < file->size(); ++i) { // undo xmlEscape
+      static const std::pair<const char*, char> kEntities[] = {{"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&apos;", '\''}};
+      bool replaced = false;
+      for (const auto& [ent, ch] : kEntities)
+        if (file->compare(i, std::strlen(ent), ent) == 0) { name += ch; i += std::strlen(ent) - 1; replaced = true; break; }
+      if (!replaced) name += (*file)[i];
+    }
+    entries.emplace_back(time, name);
+  }
+  if (!closed) throw UserError("cannot read '" + path + "': incomplete collection (no </VTKFile>)");
+  return entries;
+}
+
 // ---------------------------------------------------------------------------------------------------------
 template <int D>
 VtkSeriesWriter<D>::VtkSeriesWriter(std::string vtkDir, std::string baseName)
@@ -306,6 +346,12 @@ std::string VtkSeriesWriter<D>::write(double time, const ParticleCloud<D>& cloud
   pvd_.add(time, file);
   ++count_;
   return path;
+}
+
+template <int D>
+void VtkSeriesWriter<D>::resume(long filesWritten, std::vector<std::pair<double, std::string>> entries) {
+  pvd_.reset(std::move(entries));
+  count_ = filesWritten;
 }
 
 template void writeVtp<2>(const std::string&, const ParticleCloud<2>&, const std::vector<std::string>&);

@@ -53,6 +53,11 @@ struct ControlSettings {
   std::vector<std::string> writeFields;
   std::vector<ErrorLocation> writeFieldsWhere; // where each writeFields entry was written
   bool progress = true;
+  struct Checkpointing {
+    std::optional<double> interval; // simulation time between checkpoints
+    std::optional<long> steps;      // steps between checkpoints
+    int keep = 3;                   // newest checkpoints kept
+  } checkpoint;
 };
 
 const std::vector<std::string>& operatorKindNames(); // "interpolation", "gradient", "laplacian", "hessian"

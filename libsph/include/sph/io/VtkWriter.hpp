@@ -35,6 +35,8 @@ public:
   PvdCollection(std::string vtkDir, std::string baseName);
 
   void add(double time, const std::string& vtpFileName);
+  // Replace all entries (a restart goes back to the entries of its checkpoint) and rewrite the file.
+  void reset(std::vector<std::pair<double, std::string>> entries);
 
   std::string path() const; // <vtkDir>/<baseName>.pvd
   const std::string& directory() const { return dir_; }
@@ -46,6 +48,10 @@ private:
   std::string dir_, base_;
   std::vector<std::pair<double, std::string>> entries_;
 };
+
+// The entries (time, file name as written) of a .pvd collection written by PvdCollection. A missing or
+// malformed file throws a UserError naming the path.
+std::vector<std::pair<double, std::string>> readPvdEntries(const std::string& path);
 
 // A time series: write() puts <vtkDir>/<baseName>_<step, 6 digits>.vtp and then adds it to
 // <vtkDir>/<baseName>.pvd. The directory is created when missing.
@@ -59,6 +65,8 @@ public:
 
   const PvdCollection& collection() const { return pvd_; }
   long filesWritten() const { return count_; }
+  // Continue a series (restart): the .pvd gets `entries` again and the next file is number `filesWritten`.
+  void resume(long filesWritten, std::vector<std::pair<double, std::string>> entries);
 
 private:
   PvdCollection pvd_;

@@ -63,6 +63,7 @@ struct StepInfo {
   bool ppeConverged = true;
   Index illConditionedRows = 0;
   Index wallReflections = 0; // fluid particles put back inside after crossing a wall face
+  std::vector<int> neighbourCount; // per particle: neighbours in this step's list (for the health guard)
   StepTimings timings;
 };
 
@@ -85,6 +86,22 @@ public:
   // Velocity of every particle with walls holding their no-slip extension (for probes and output).
   const ParticleCloud<D>& cloud() const { return cloud_; }
   double smoothingLength() const { return s_.hOverDx * s_.dx; }
+
+  // Restart (sph/io/Checkpoint.hpp). Besides the cloud, one step hands the next: time, step count, the PPE
+  // warm start and the preconditioner schedule (age, iterations of its first solve). The preconditioner's
+  // factors are not part of it: after setCarriedState() the next step rebuilds them. preconditionerRebuildDue()
+  // is true when the next step rebuilds them anyway, by its schedule; a run restarted from a state saved there
+  // takes exactly the steps of the uninterrupted run, bit for bit.
+  struct CarriedState {
+    double time = 0;
+    long step = 0;
+    Eigen::VectorXd pressureGuess;
+    long preconditionerAge = 0;
+    int preconditionerIterations = 0;
+  };
+  CarriedState carriedState() const;
+  void setCarriedState(const CarriedState& state);
+  bool preconditionerRebuildDue() const;
 
 private:
   struct Impl;
