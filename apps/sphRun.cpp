@@ -130,8 +130,9 @@ template <int D> int checkOutput(const Case& c) {
   if (dir.list().empty()) {
     std::cout << "checkpoints: none in " << dir.directory() << "\n";
   } else {
-    try {
-      const auto [path, ck] = dir.newestValid(std::cout);
+    try { // the newest one must be intact: a killed writer leaves only a .tmp file behind
+      const std::string path = dir.list().back();
+      const Checkpoint ck = readCheckpoint(path);
       decodeParticles<D>(ck.block("particles", path), path);
       std::cout << "checkpoint OK: " << path << "\n";
     } catch (const UserError& e) {
