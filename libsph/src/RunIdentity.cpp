@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -65,16 +66,19 @@ RunIdentity runIdentity(const Case& c, const Registry& registry, const std::vect
 std::string identityMismatch(const RunIdentity& then, const RunIdentity& now) {
   if (then.configuration != now.configuration) {
     const auto a = lines(then.configuration), b = lines(now.configuration);
+    std::map<std::string, std::string> va, vb;
+    for (const auto& l : a) va.insert(splitLine(l));
+    for (const auto& l : b) vb.insert(splitLine(l));
     size_t i = 0;
     while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
-    if (i < a.size() && i < b.size()) {
-      const auto [ka, va] = splitLine(a[i]);
-      const auto [kb, vb] = splitLine(b[i]);
-      if (ka == kb) return "the configuration changed: " + ka + " was " + va + ", is now " + vb;
-      return "the configuration changed near " + ka + " (now " + kb + ")";
-    }
-    if (i < a.size()) return "the configuration changed: " + splitLine(a[i]).first + " was " + splitLine(a[i]).second + ", is now absent";
-    return "the configuration changed: " + splitLine(b[i]).first + " was absent, is now " + splitLine(b[i]).second;
+    const std::string ka = i < a.size() ? splitLine(a[i]).first : std::string();
+    const std::string kb = i < b.size() ? splitLine(b[i]).first : std::string();
+    const std::string key = !kb.empty() && !va.count(kb) ? kb : !ka.empty() ? ka : kb;
+    auto value = [](const std::map<std::string, std::string>& m, const std::string& k) {
+      const auto it = m.find(k);
+      return it == m.end() ? std::string("absent") : it->second;
+    };
+    return "the configuration changed: " + key + " was " + value(va, key) + ", is now " + value(vb, key);
   }
   if (then.plugins != now.plugins) {
     std::vector<std::string> gone, added;

@@ -24,6 +24,8 @@ TEST(RunIdentity, MismatchNamesTheKeyOrPlugin) {
   EXPECT_NE(a.configurationHash(), b.configurationHash());
   b.configuration = canonicalConfiguration("controlDict: {cfl: 0.2}\n");
   EXPECT_EQ(identityMismatch(a, b), "the configuration changed: physics.viscosity was 0.01, is now absent");
+  b.configuration = canonicalConfiguration("controlDict: {cfl: 0.2, deltaT: 0.05}\nphysics: {viscosity: 0.01}\n");
+  EXPECT_EQ(identityMismatch(a, b), "the configuration changed: controlDict.deltaT was absent, is now 0.05");
   b = a;
   b.plugins = {"L=b.so"};
   EXPECT_EQ(identityMismatch(a, b), "the plugin set changed: was L=a.so, is now L=b.so");
