@@ -51,3 +51,9 @@ target_link_libraries(integrationTests PRIVATE ${VTK_LIBRARIES})
 # or of the operators shows, while round-off and thread-count effects do not.
 sph_test(regressionTests LABEL regression SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/regression/CaseRegressionTest.cpp)
 target_compile_definitions(regressionTests PRIVATE SPH_RE100_RMS=0.01 SPH_RE100_MAX=0.02)
+
+# kill -9 at random moments (scripts/kill9_check.sh): the newest checkpoint and every .pvd entry stay readable,
+# and --restart continues from what a killed run left. A fixed seed, so a failure repeats.
+add_test(NAME kill9Check COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/kill9_check.sh $<TARGET_FILE:sphRun> 4 2024
+                                 ${CMAKE_BINARY_DIR}/test-tmp/kill9Check)
+set_tests_properties(kill9Check PROPERTIES LABELS integration TIMEOUT 300)
