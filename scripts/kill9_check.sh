@@ -21,6 +21,7 @@ work="${4:-$(mktemp -d)}"
 RANDOM=$seed
 echo "kill9_check: $kills kills, seed $seed, in $work"
 
+mkdir -p "$work"
 dir="$work/cavity"
 rm -rf "$dir"
 cp -r "$root/cases/lidDrivenCavityRe100" "$dir"
