@@ -78,7 +78,8 @@ struct DriverState {
 
 template <int D> std::string encodeCarried(const typename IsphSolver<D>::CarriedState& s) {
   ByteWriter w;
-  w.f64(s.time).i64(s.step).vec(s.pressureGuess).i64(s.preconditionerAge).u32(std::uint32_t(s.preconditionerIterations));
+  w.f64(s.time).i64(s.step).vec(s.pressureGuess).vec(s.lastPressure).f64(s.lastDt).i64(s.preconditionerAge);
+  w.u32(std::uint32_t(s.preconditionerIterations));
   return w.take();
 }
 template <int D> typename IsphSolver<D>::CarriedState decodeCarried(std::string_view bytes, const std::string& source) {
@@ -87,6 +88,8 @@ template <int D> typename IsphSolver<D>::CarriedState decodeCarried(std::string_
   s.time = r.f64();
   s.step = r.i64();
   s.pressureGuess = r.vec();
+  s.lastPressure = r.vec();
+  s.lastDt = r.f64();
   s.preconditionerAge = r.i64();
   s.preconditionerIterations = int(r.u32());
   r.expectEnd();
@@ -166,6 +169,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   if (c.control.deltaT) s.dtFixed = *c.control.deltaT;
   s.ppeTolerance = c.solver.ppeTolerance;
   s.ppeMaxIterations = c.solver.ppeMaxIterations;
+  s.ppePreconditioner = c.solver.ppePreconditioner;
   s.shifting = c.solver.shifting.enabled;
   s.shiftA = c.solver.shifting.A;
   s.shiftR = c.solver.shifting.R;
