@@ -341,9 +341,12 @@ int run(const Options& o) {
   if (o.restart && c.control.application != Application::Isph)
     throw UserError("option --restart: application " + std::string(applicationName(c.control.application)) +
                     " has no checkpoints", "only isph runs can be restarted");
-  installStopSignalHandlers();
-  if (c.control.application == Application::Isph) runIsphCase(c, registry, ro);
-  else runOperatorPipeline(c, registry, ro);
+  if (c.control.application == Application::Isph) {
+    installStopSignalHandlers(); // only isph polls for a stop; elsewhere SIGINT keeps its default action
+    runIsphCase(c, registry, ro);
+  } else {
+    runOperatorPipeline(c, registry, ro);
+  }
   return 0;
 }
 

@@ -241,3 +241,29 @@ TEST(Vtk, PvdCollectionMakesAbsolutePathsRelative) {
   EXPECT_NE(s.find("file=\"b &amp; c.vtp\""), std::string::npos) << s;
   EXPECT_EQ(pvd.path(), (dir / "case.pvd").string());
 }
+
+TEST(Vtk, PvdEntriesReadBackAndResume) {
+  const auto dir = freshDir("pvdResume");
+  VtkSeriesWriter<2> w(dir.string(), "flow");
+  const auto c = makeCloud<2>(4);
+  for (double t : {0.0, 0.1 + 0.2, 1.0}) w.write(t, c, {"p"});
+  const auto entries = readPvdEntries(w.collection().path());
+  EXPECT_EQ(entries, w.collection().entries()); // times bit-exact, names as written
+  // a restart goes back to the first two entries; the next file is number 2 again
+  w.resume(2, {entries[0], entries[1]});
+  EXPECT_EQ(readPvdEntries(w.collection().path()).size(), 2u);
+  EXPECT_EQ(w.write(0.5, c, {"p"}), (dir / "flow_000002.vtp").string());
+  EXPECT_EQ(readPvdEntries(w.collection().path()).back(), (std::pair<double, std::string>{0.5, "flow_000002.vtp"}));
+  PvdCollection odd(dir.string(), "odd");
+  odd.add(2.5, "b & c.vtp");
+  EXPECT_EQ(readPvdEntries(odd.path()).front().second, "b & c.vtp");
+  {
+    const std::string whole = slurp(odd.path());
+    std::ofstream(dir / "cut.pvd") << whole.substr(0, whole.find("</Collection>")); // as if cut off mid-write
+    std::ofstream(dir / "bad.pvd") << whole.substr(0, whole.find("file=")) << "\n</VTKFile>\n";
+  }
+  EXPECT_NE(sph::test::userErrorOf([&] { readPvdEntries((dir / "bad.pvd").string()); }).find("malformed DataSet entry"),
+            std::string::npos);
+  EXPECT_NE(sph::test::userErrorOf([&] { readPvdEntries((dir / "cut.pvd").string()); }).find("incomplete collection"),
+            std::string::npos);
+}
