@@ -193,6 +193,8 @@ template <int D> StepInfo IsphSolver<D>::step() {
 
   // 1. neighbours and stencils
   const auto nl = buildNeighbourList<D>(X, s_.domain, {s_.kernel, h, s_.backend});
+  info.neighbourCount.resize(size_t(n));
+  for (Index i = 0; i < n; ++i) info.neighbourCount[size_t(i)] = int(nl.count(i));
   info.timings.neighbours = since(t);
   const Stencil lapP = impl_->ppeLaplacian->build(X, nl);
   const Stencil lapVOwn = impl_->sameLaplacian ? Stencil() : impl_->viscousLaplacian->build(X, nl);
@@ -386,6 +388,27 @@ template <int D> StepInfo IsphSolver<D>::step() {
   info.maxSpeed = ms;
   info.timings.other += since(t);
   return info;
+}
+
+template <int D> typename IsphSolver<D>::CarriedState IsphSolver<D>::carriedState() const {
+  return {time_, step_, impl_->pressureGuess, impl_->lastPressure, impl_->lastDt, impl_->preconditionerAge,
+          impl_->preconditionerIterations};
+}
+
+template <int D> void IsphSolver<D>::setCarriedState(const CarriedState& st) {
+  SPH_CHECK(st.pressureGuess.size() == cloud_.size(), "carried pressure guess size");
+  time_ = st.time;
+  step_ = st.step;
+  impl_->pressureGuess = st.pressureGuess;
+  impl_->lastPressure = st.lastPressure;
+  impl_->lastDt = st.lastDt;
+  // no preconditioner has been computed in this process: the next step must rebuild it
+  impl_->preconditionerAge = std::max<long>(st.preconditionerAge, s_.ppePreconditionerInterval);
+  impl_->preconditionerIterations = st.preconditionerIterations;
+}
+
+template <int D> bool IsphSolver<D>::preconditionerRebuildDue() const {
+  return impl_->preconditionerAge >= s_.ppePreconditionerInterval;
 }
 
 template class IsphSolver<2>;
