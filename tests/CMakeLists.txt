@@ -1,15 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-# sph_test(<name> LABEL <label> SOURCES <files...>): one GoogleTest executable, every test case a ctest entry.
+# sph_test(<name> LABEL <label> [TIMEOUT <s>] SOURCES <files...>): one GoogleTest executable, every test case a
+# ctest entry (TIMEOUT: seconds per case, default ctest's).
 function(sph_test name)
-  cmake_parse_arguments(T "" "LABEL" "SOURCES" ${ARGN})
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES" ${ARGN})
+  set(timeout)
+  if(T_TIMEOUT)
+    set(timeout TIMEOUT ${T_TIMEOUT})
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE libsph sph_static_plugins GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE SPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SPH_BINARY_DIR="${CMAKE_BINARY_DIR}")
   # Passive OpenMP waiting: ctest -j2 runs two test processes on two cores, and spinning threads of one would
   # starve the other (measured: a 2-thread ISPH step 4-5x slower under load with the default active wait).
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} ENVIRONMENT "OMP_WAIT_POLICY=passive;OMP_NUM_THREADS=1"
-                       DISCOVERY_TIMEOUT 60)
+                       ${timeout} DISCOVERY_TIMEOUT 60)
 endfunction()
 file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 sph_test(unitTests LABEL unit SOURCES ${unit_sources})
@@ -49,11 +54,29 @@ target_link_libraries(integrationTests PRIVATE ${VTK_LIBRARIES})
 # Tolerances for the cavity (RMS < 0.01 U, max < 0.02 U) are about 1.6x the deviation measured when the case
 # was set up (u: RMS 0.0061, max 0.0113; v: RMS 0.0037, max 0.0059 at t = 20), so a regression of the walls
 # or of the operators shows, while round-off and thread-count effects do not.
+set(sph_re100_tolerance SPH_RE100_RMS=0.01 SPH_RE100_MAX=0.02)
 sph_test(regressionTests LABEL regression SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/regression/CaseRegressionTest.cpp)
-target_compile_definitions(regressionTests PRIVATE SPH_RE100_RMS=0.01 SPH_RE100_MAX=0.02)
+target_compile_definitions(regressionTests PRIVATE ${sph_re100_tolerance})
 
 # kill -9 at random moments (scripts/kill9_check.sh): the newest checkpoint and every .pvd entry stay readable,
 # and --restart continues from what a killed run left. A fixed seed, so a failure repeats.
 add_test(NAME kill9Check COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/kill9_check.sh $<TARGET_FILE:sphRun> 4 2024
                                  ${CMAKE_BINARY_DIR}/test-tmp/kill9Check)
 set_tests_properties(kill9Check PROPERTIES LABELS integration TIMEOUT 300)
+
+# Hard-case suite (tests/stability): cases at the edge of what the solver and the operators handle, each run by the
+# built sphRun (or the operator API) and required to stay bounded and finite or to be stopped with a clear one-line
+# message. Label `stability` (short, about a minute each), label `stability-long` (tests/stability/long: Re 10 000
+# to t = 100 L/U, Re 100 to t = 200 L/U; hours on one core). Neither is in .ci/run.
+file(GLOB stability_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stability/*Test.cpp)
+sph_test(stabilityTests LABEL stability TIMEOUT 900 SOURCES ${stability_sources})
+file(GLOB stability_long_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stability/long/*Test.cpp)
+sph_test(stabilityLongTests LABEL stability-long TIMEOUT 21600 SOURCES ${stability_long_sources})
+target_compile_definitions(stabilityLongTests PRIVATE ${sph_re100_tolerance})
+foreach(t stabilityTests stabilityLongTests)
+  target_link_libraries(${t} PRIVATE ${VTK_LIBRARIES})
+  add_dependencies(${t} sphRun)
+  foreach(id IN LISTS sph_plugin_ids)
+    add_dependencies(${t} sphplugin_${id})
+  endforeach()
+endforeach()

@@ -21,6 +21,7 @@ HealthVerdict checkHealth(const ParticleCloud<D>& cloud, const std::vector<char>
   const auto& u = cloud.vector("velocity");
   const auto& p = cloud.scalar("pressure");
   HealthVerdict v;
+  v.hint = "try a smaller cfl or deltaT";
   std::ostringstream head;
   head << "step " << info.step << " (t = " << info.time << "): ";
 
@@ -32,7 +33,8 @@ HealthVerdict checkHealth(const ParticleCloud<D>& cloud, const std::vector<char>
     if (v.offenders.empty()) return false;
     const Index i = v.offenders.front();
     std::ostringstream m;
-    m << head.str() << field << " is not healthy at particle " << i << " (x = " << cloud.x(i).transpose() << ", "
+    const Eigen::IOFormat oneLine(Eigen::StreamPrecision, Eigen::DontAlignCols, " ", " ");
+    m << head.str() << field << " is not healthy at particle " << i << " (x = " << cloud.x(i).transpose().format(oneLine) << ", "
       << what(i) << ") and " << v.offenders.size() - 1 << " more";
     v.field = field;
     v.message = m.str();
@@ -69,8 +71,12 @@ HealthVerdict checkHealth(const ParticleCloud<D>& cloud, const std::vector<char>
                   [&](Index i) {
                     return std::to_string(count(i)) + " neighbours, bounds [" + std::to_string(lim.minNeighbours) + ", " +
                            std::to_string(lim.maxNeighbours) + "]";
-                  }))
+                  })) {
+      if (count(v.offenders.front()) < lim.minNeighbours)
+        v.hint = "too few neighbours for a second-order local fit: raise schemes.hOverDx, or remove isolated particles";
+      else v.hint = "particles cluster: try a smaller cfl or deltaT, and check the geometry for duplicate particles";
       return v;
+    }
   }
   double volume = 0;
   for (Index i = 0; i < n; ++i)
@@ -85,6 +91,7 @@ HealthVerdict checkHealth(const ParticleCloud<D>& cloud, const std::vector<char>
   else if (!std::isfinite(volume)) sum("volume", volume);
   else if (!info.ppeConverged && !(info.ppeResidual <= lim.maxPpeResidual)) {
     v.field = "pressure (PPE did not converge)";
+    v.hint = "raise solver.ppe.maxIterations, or try a smaller cfl or deltaT";
     std::ostringstream m;
     m << head.str() << v.field << " is not healthy (PPE residual " << info.ppeResidual << " after " << info.ppeIterations
       << " iterations)";

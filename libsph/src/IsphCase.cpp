@@ -320,7 +320,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
       throw UserError(health.message, "crash snapshot VTK/crash.vtp; " +
                                           (lastCheckpoint.empty() ? std::string("no checkpoint was written yet")
                                                                   : "last good checkpoint " + lastCheckpoint + " kept") +
-                                          "; try a smaller cfl or deltaT");
+                                          "; " + health.hint);
     }
 
     if (info.time >= st.nextWrite - 1e-9 * writeEvery) {

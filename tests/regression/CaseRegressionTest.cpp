@@ -9,6 +9,8 @@
 #include "sph/solver/IsphCase.hpp"
 
 #include "../support/CaseCopy.hpp"
+#include "../support/CentrelineDeviation.hpp"
+#include "../support/StepLog.hpp"
 #include "../support/StaticRegistry.hpp"
 
 #include <gtest/gtest.h>
@@ -22,6 +24,8 @@
 namespace fs = std::filesystem;
 using namespace sph;
 
+using sph::test::readDeviation;
+
 namespace {
 
 const Registry& registry() { return staticRegistry(); }
@@ -30,26 +34,6 @@ fs::path freshCopy(const std::string& name, const std::string& endTime = "") {
   test::CaseOverrides o;
   if (!endTime.empty()) o["system/controlDict.yaml"]["endTime"] = "endTime: " + endTime;
   return test::caseCopy(name, "regression/" + name, o);
-}
-
-struct Deviation {
-  double rms = 0, max = 0;
-};
-Deviation readDeviation(const fs::path& file) {
-  std::ifstream in(file);
-  EXPECT_TRUE(in.good()) << file;
-  std::string line;
-  std::getline(in, line);
-  Deviation d;
-  int n = 0;
-  while (std::getline(in, line)) {
-    const double e = std::stod(line.substr(line.rfind(',') + 1));
-    d.rms += e * e;
-    d.max = std::max(d.max, std::abs(e));
-    ++n;
-  }
-  d.rms = n ? std::sqrt(d.rms / n) : 1e300;
-  return d;
 }
 
 void runCase(const fs::path& dir) {
@@ -88,16 +72,10 @@ TEST(Regression, TaylorGreenDecayRateWithinOnePercent) {
   const auto dir = freshCopy("taylorGreen");
   runCase(dir);
   // least-squares slope of log(KE) against t over the whole run
-  std::ifstream in(dir / "postProcessing/log.csv");
-  std::string line;
-  std::getline(in, line);
   double st = 0, sl = 0, stt = 0, stl = 0;
   int n = 0;
-  while (std::getline(in, line)) {
-    std::stringstream s(line);
-    std::string f[4];
-    for (auto& x : f) std::getline(s, x, ',');
-    const double t = std::stod(f[1]), ke = std::stod(f[3]);
+  for (const auto& row : test::readStepLog(dir / "postProcessing/log.csv")) {
+    const double t = row.time, ke = row.kineticEnergy;
     st += t; sl += std::log(ke); stt += t * t; stl += t * std::log(ke);
     ++n;
   }

@@ -1,5 +1,6 @@
 // caseCopy(name, dest, overrides): copy cases/<name>/{system,constant} to the build tree (dropping any generated
-// output) and replace top-level "key:" lines of chosen files, for tests that run a shipped case with changes.
+// output) and replace top-level "key:" lines of chosen files, for tests that run a shipped case with changes;
+// replaceOnce(file, from, to) for an edit inside a block (e.g. one region of geometry.yaml).
 #pragma once
 #include <filesystem>
 #include <fstream>
@@ -31,6 +32,19 @@ inline std::filesystem::path caseCopy(const std::string& name, const std::string
     std::ofstream(dst / file) << out.str();
   }
   return dst;
+}
+
+// Replace the one occurrence of `from` in `file` by `to`; false (and the file unchanged) unless it occurs exactly
+// once, so a test notices when the shipped case it edits changed.
+inline bool replaceOnce(const std::filesystem::path& file, const std::string& from, const std::string& to) {
+  std::stringstream text;
+  text << std::ifstream(file).rdbuf();
+  std::string s = text.str();
+  const size_t at = s.find(from);
+  if (at == std::string::npos || s.find(from, at + 1) != std::string::npos) return false;
+  s.replace(at, from.size(), to);
+  std::ofstream(file) << s;
+  return true;
 }
 
 } // namespace sph::test

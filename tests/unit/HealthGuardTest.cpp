@@ -52,6 +52,7 @@ TEST(HealthGuard, NonFiniteVelocityNamesStepFieldAndParticle) {
   EXPECT_EQ(v.offenders, (std::vector<Index>{1, 2}));
   EXPECT_EQ(v.message.rfind("step 12 (t = 0.25): velocity is not healthy at particle 1 (x = 0.4 0.5, |u| = nan) and 1 more", 0), 0u)
       << v.message;
+  EXPECT_EQ(v.hint, "try a smaller cfl or deltaT");
 }
 
 TEST(HealthGuard, SpeedBound) {
@@ -80,6 +81,9 @@ TEST(HealthGuard, NeighbourCountsOutOfBounds) {
   EXPECT_EQ(v.offenders, (std::vector<Index>{1, 2}));
   EXPECT_NE(v.message.find("neighbour count is not healthy at particle 1 (x = 0.4 0.5, 2 neighbours, bounds [6, 64]) and 1 more"),
             std::string::npos) << v.message;
+  EXPECT_EQ(v.hint, "too few neighbours for a second-order local fit: raise schemes.hOverDx, or remove isolated particles");
+  f.info.neighbourCount = {20, 20, 99, 0}; // too many only
+  EXPECT_NE(f.check().hint.find("particles cluster"), std::string::npos) << f.check().hint;
 }
 
 TEST(HealthGuard, SumsAndPpe) {
@@ -94,6 +98,7 @@ TEST(HealthGuard, SumsAndPpe) {
   f.info.ppeResidual = 0.5;
   f.info.ppeIterations = 2000;
   EXPECT_EQ(f.check().message, "step 12 (t = 0.25): pressure (PPE did not converge) is not healthy (PPE residual 0.5 after 2000 iterations)");
+  EXPECT_EQ(f.check().hint, "raise solver.ppe.maxIterations, or try a smaller cfl or deltaT");
   f.info.ppeResidual = 1e-4; // not converged to the tolerance, but within maxPpeResidual
   EXPECT_TRUE(f.check().healthy());
 }

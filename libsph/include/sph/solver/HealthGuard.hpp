@@ -11,7 +11,8 @@
 //   5. finite sums of kinetic energy and of fluid volume;
 //   6. PPE converged (a residual up to maxPpeResidual is tolerated).
 // The verdict carries a one-line message "step N (t = T): <field> is not healthy at particle i (x = ...,
-// <value>) and k more" that the run reports before exiting non-zero.
+// <value>) and k more" that the run reports before exiting non-zero, and a hint at the likely remedy (a smaller
+// time step for fields that blew up; a larger h/dx for too few neighbours).
 #pragma once
 #include "sph/solver/IsphSolver.hpp"
 
@@ -35,6 +36,7 @@ struct HealthVerdict {
   std::string field;            // empty: healthy
   std::vector<Index> offenders; // particles failing the check (empty for the sums and the PPE)
   std::string message;          // one line (empty: healthy)
+  std::string hint;             // what to try, e.g. "try a smaller cfl or deltaT"
   bool healthy() const { return field.empty(); }
 };
 
