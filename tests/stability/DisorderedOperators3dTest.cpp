@@ -3,8 +3,9 @@
 // random by up to +-0.4 dx and +-0.5 dx per direction (two seeds each), truncated support at the cloud's edge.
 // For FULL_INVERSE2, FULL_INVERSE2_ROBUST (Laplacian, exact value scale 3 pi^2 = 29.6) and FULL_INVERSE2_HESSIAN
 // (second derivatives, scale pi^2 = 9.87): every error finite (no NaN anywhere in the cloud), errors within the
-// bounds below (about twice the largest measured, see docs/results/stability.md), and the ill-conditioned rows
-// counted: FULL_INVERSE2 flags more rows on the disordered clouds than on the lattice, the robust model none.
+// bounds below (about twice the largest measured: worst component RMS 0.247 interior, 0.764 over all particles,
+// see docs/results/stability.md), and the ill-conditioned rows counted: FULL_INVERSE2 flags more rows on the
+// disordered clouds than on the lattice (measured 10 459-12 335 of 13 824, lattice 3 176), the robust model none.
 #include "sph/operators/AccuracyStudy.hpp"
 
 #include "../support/StaticRegistry.hpp"
@@ -20,7 +21,7 @@ namespace {
 
 constexpr Index kN = 24;
 // Bounds on the RMS error, interior (farther than three support radii from the edge) and over all particles.
-constexpr double kInteriorRmsBound = 0.5, kAllRmsBound = 2.5;
+constexpr double kInteriorRmsBound = 0.5, kAllRmsBound = 1.5;
 
 StudyResult study(const std::string& model, double eps, std::uint64_t seed) {
   StudyCase c;

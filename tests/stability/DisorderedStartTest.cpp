@@ -1,7 +1,8 @@
 // Hard case 1: the Re 100 cavity (50 x 50, FULL_INVERSE2, shifting) started from fluid particles displaced at
 // random by up to +-0.5 dx in each direction (geometry `disorder: {epsilon: 0.5}`, the largest the loader
 // accepts: neighbours may start almost on top of each other), run to t = 2 L/U. It must stay bounded and finite
-// and develop the same flow as the lattice start: kinetic energy at t = 2 within 5 % of the lattice run's.
+// (max speed below 1.5 U) and develop the same flow as the lattice start: kinetic energy at t = 2 within 2 % of
+// the lattice run's (measured: ratio 0.9994, max speed 0.946 U vs 0.952 U).
 #include "HardCaseRun.hpp"
 
 using namespace sph::test;
@@ -24,5 +25,5 @@ TEST(Stability, Re100CavityFromHalfSpacingDisorderStaysBoundedAndMatchesTheLatti
   const double ke = disordered.steps.back().kineticEnergy, keLattice = lattice.steps.back().kineticEnergy;
   std::cout << "disordered start: KE(t = 2) " << ke << ", lattice start " << keLattice << ", ratio " << ke / keLattice
             << "; max speed " << maxSpeedOf(disordered.steps) << " vs " << maxSpeedOf(lattice.steps) << "\n";
-  EXPECT_NEAR(ke / keLattice, 1.0, 0.05);
+  EXPECT_NEAR(ke / keLattice, 1.0, 0.02);
 }

@@ -45,16 +45,18 @@ inline HardCaseRun runHardCase(const std::string& shipped, const std::string& na
   return r;
 }
 
+// The data set of a .vtp file (held by the returned pointer: keep it while using its arrays).
 inline vtkSmartPointer<vtkPolyData> readVtp(const fs::path& file) {
   auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
   reader->SetFileName(file.string().c_str());
   reader->Update();
-  return reader->GetOutput();
+  vtkSmartPointer<vtkPolyData> d = reader->GetOutput();
+  return d;
 }
 
 // Every point coordinate and every component of every point-data array of `file` is finite (and there are points).
 inline bool vtpAllFinite(const fs::path& file) {
-  vtkPolyData* d = readVtp(file);
+  const vtkSmartPointer<vtkPolyData> d = readVtp(file);
   if (!d || d->GetNumberOfPoints() == 0) return false;
   for (vtkIdType i = 0; i < d->GetNumberOfPoints(); ++i) {
     double x[3];
@@ -108,7 +110,8 @@ inline long expectGuardStop(const HardCaseRun& r, const std::string& field) {
   const fs::path crash = r.dir / "VTK" / "crash.vtp";
   EXPECT_TRUE(fs::exists(crash));
   if (fs::exists(crash)) {
-    vtkDataArray* flag = readVtp(crash)->GetPointData()->GetArray("offending");
+    const vtkSmartPointer<vtkPolyData> snapshot = readVtp(crash);
+    vtkDataArray* flag = snapshot->GetPointData()->GetArray("offending");
     EXPECT_NE(flag, nullptr);
     if (flag) EXPECT_EQ(flag->GetRange()[1], 1.0);
   }

@@ -4,7 +4,7 @@
 //  - the loader refuses it: exit 1, one line that names the coincident particles (the reliability-input branch
 //    refuses particles closer than 1e-6 dx);
 //  - the loader accepts it (main at the time of writing): the run stays bounded and finite, and shifting
-//    separates the pair (the closest two fluid particles at the end are more than 0.1 dx apart).
+//    separates the pair (the closest two fluid particles at the end are more than 0.3 dx apart; measured 0.66).
 #include "HardCaseRun.hpp"
 
 #include <array>
@@ -15,7 +15,7 @@ namespace {
 
 // Smallest distance between two fluid (marker 0) particles of a VTK file, in units of `dx`.
 double closestPairOverDx(const fs::path& vtp, double dx) {
-  vtkPolyData* d = readVtp(vtp);
+  const vtkSmartPointer<vtkPolyData> d = readVtp(vtp);
   vtkDataArray* marker = d->GetPointData()->GetArray("marker");
   std::vector<std::array<double, 3>> x;
   for (vtkIdType i = 0; i < d->GetNumberOfPoints(); ++i)
@@ -54,5 +54,5 @@ TEST(Stability, ParticlesOneNanoSpacingApartAreRefusedOrSeparatedWithFiniteResul
   EXPECT_TRUE(contains(r.result.out, "3137 particles (2501 fluid")) << r.result.out;
   const double closest = closestPairOverDx(lastVtp(r.dir), 0.02);
   std::cout << "closest fluid pair at t = 0.5: " << closest << " dx\n";
-  EXPECT_GT(closest, 0.1);
+  EXPECT_GT(closest, 0.3);
 }
