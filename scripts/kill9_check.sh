@@ -56,7 +56,7 @@ for ((k = 1; k <= kills; ++k)); do
   sleep "$delay"
   kill -9 "$pid" 2>/dev/null || true
   wait "$pid" 2>/dev/null || true
-  newest=$(ls "$dir/checkpoints"/*.ckpt 2>/dev/null | tail -1)
+  newest=$(ls "$dir/checkpoints"/*.ckpt 2>/dev/null | tail -1 || true) # none yet when killed early (pipefail)
   echo "kill9_check: run $k ${restart[*]:-(fresh)} killed after ${delay} s; newest checkpoint ${newest##*/}; leftovers: $(cd "$dir" && ls VTK/*.tmp checkpoints/*.tmp 2>/dev/null | tr '\n' ' ')"
   check "kill $k"
 done
