@@ -16,6 +16,7 @@
 #include "sph/operators/Operator.hpp"
 #include "sph/plugin/PluginLoader.hpp"
 #include "sph/solver/IsphSolver.hpp"
+#include "sph/solver/PressurePreconditioner.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -79,6 +80,7 @@ const char* kUsage =
     "  --out bench-results   output directory (bench.csv, bench.md)\n"
     "  --only LIST           subset of neighbours,stencils,apply,stream,isph (default all)\n"
     "  --isph-steps 3        timed ISPH steps (after one warm-up step)\n"
+    "  --ppe ilut,amg        PPE preconditioners compared by the isph item\n"
     "  --stream-mib M        size of each STREAM array in MiB (default: total >= 4 x LLC, >= 2^25 doubles)\n";
 
 const std::vector<std::string> kItems{"neighbours", "stencils", "stream", "apply", "isph"};
@@ -88,6 +90,7 @@ struct Options {
   bool sizesGiven = false;
   std::vector<int> dims{2, 3}, threads{1, 2};
   int repeat = 3, isphSteps = 3;
+  std::vector<std::string> preconditioners{"ilut", "amg"}; // isph: PPE preconditioners to compare
   double streamMiB = 0;
   fs::path out = "bench-results";
   std::set<std::string> only{kItems.begin(), kItems.end()};
@@ -132,6 +135,15 @@ Options parseOptions(int argc, char** argv) {
     } else if (k == "--threads") o.threads = ints(v);
     else if (k == "--repeat") o.repeat = ints(v).at(0);
     else if (k == "--isph-steps") o.isphSteps = ints(v).at(0);
+    else if (k == "--ppe") {
+      o.preconditioners.clear();
+      for (const auto& pc : splitList(v)) {
+        const auto& names = pressurePreconditionerNames();
+        if (std::find(names.begin(), names.end(), pc) == names.end())
+          throw UserError("--ppe: unknown preconditioner '" + pc + "'", "valid: ilut, amg");
+        o.preconditioners.push_back(pc);
+      }
+    }
     else if (k == "--stream-mib") o.streamMiB = parseNumbers(k, v).at(0);
     else if (k == "--out") o.out = v;
     else if (k == "--only") {
@@ -492,7 +504,9 @@ void benchIsph(const Options& o, const Registry& reg, double size, Results& res)
   s.domain.lo = Vec<D>::Zero();
   s.domain.hi = Vec<D>::Ones();
   s.domain.periodic = {true, true};
+  for (const auto& pc : o.preconditioners)
   for (int t : o.threads) {
+    s.ppePreconditioner = pc;
     omp_set_num_threads(t);
     PeakRss rss;
     auto cloud = makeCubeLattice<D>(0.0, m, dx);
@@ -522,7 +536,7 @@ void benchIsph(const Options& o, const Registry& reg, double size, Results& res)
     const auto [u1, s1] = cpuTimes();
     const double steps = double(o.isphSteps), mean = total / steps;
     auto ms = [&](double x) { return fmt(x / steps * 1e3); };
-    res.add({"isph", D, n, t, "TaylorGreen", mean, mean / double(n) * 1e6,
+    res.add({"isph", D, n, t, "TaylorGreen/" + pc, mean, mean / double(n) * 1e6,
              {{"neighbours_ms", ms(sum.neighbours)},
               {"stencils_ms", ms(sum.stencils)},
               {"walls_ms", ms(sum.walls)},

@@ -228,6 +228,8 @@ Schema solverSchema() {
   s.optional("ppe", Spec::mapping(ppe), YAML::Node(YAML::NodeType::Map), "pressure Poisson equation solver")
       .optional("shifting", Spec::mapping(shifting), YAML::Node(YAML::NodeType::Map), "particle shifting")
       .optional("viscousNumber", Spec::number().greaterThan(0).atMost(0.5), 0.125, "dt <= viscousNumber h^2 / nu")
+      .optional("reorderParticles", Spec::boolean(), true,
+                "work in cell order (memory locality, banded PPE); output stays in the original order")
       .optional("referenceVelocity", Spec::number().atLeast(0), 0.0,
                 "velocity scale for dt before the flow develops (0: from the walls)")
       .optional("steadyStateTolerance", Spec::number().atLeast(0), 0.0,
@@ -562,6 +564,7 @@ void extractSolver(MapView m, SolverSettings& s) {
   s.shifting.n = sh.num("n", 4.0);
   s.shifting.maxShift = sh.num("maxShift", 0.1);
   s.viscousNumber = m.num("viscousNumber", 0.125);
+  s.reorderParticles = m.flag("reorderParticles", true);
   s.referenceVelocity = m.num("referenceVelocity", 0.0);
   s.steadyStateTolerance = m.num("steadyStateTolerance", 0.0);
   s.maxSpeedFactor = m.num("maxSpeedFactor", 100.0);

@@ -170,6 +170,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   s.ppeTolerance = c.solver.ppeTolerance;
   s.ppeMaxIterations = c.solver.ppeMaxIterations;
   s.ppePreconditioner = c.solver.ppePreconditioner;
+  s.reorderParticles = c.solver.reorderParticles;
   s.shifting = c.solver.shifting.enabled;
   s.shiftA = c.solver.shifting.A;
   s.shiftR = c.solver.shifting.R;

@@ -5,6 +5,9 @@
 
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <numeric>
 #include <chrono>
 
 namespace sph {
@@ -107,6 +110,60 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
   return sys;
 }
 
+// v in the order of `order`: out[k] = v[order[k]] (gather), and back: out[order[k]] = v[k] (scatter).
+Eigen::VectorXd gather(const Eigen::VectorXd& v, const std::vector<Index>& order) {
+  Eigen::VectorXd out(v.size());
+  for (size_t k = 0; k < order.size(); ++k) out[Index(k)] = v[order[k]];
+  return out;
+}
+Eigen::VectorXd scatter(const Eigen::VectorXd& v, const std::vector<Index>& order) {
+  Eigen::VectorXd out(v.size());
+  for (size_t k = 0; k < order.size(); ++k) out[order[k]] = v[Index(k)];
+  return out;
+}
+
+// Particles sorted by the cell (side h) they lie in, cells in row-major order (x fastest); ties keep their
+// index order, so the result depends on the positions only.
+template <int D> std::vector<Index> cellOrder(const ParticleCloud<D>& X, double cell) {
+  const Index n = X.size();
+  std::vector<Index> order(static_cast<size_t>(n));
+  std::iota(order.begin(), order.end(), Index(0));
+  if (n == 0) return order;
+  const Vec<D> lo = X.position.colwise().minCoeff().transpose();
+  const Vec<D> hi = X.position.colwise().maxCoeff().transpose();
+  std::array<std::int64_t, D> cells{};
+  for (int d = 0; d < D; ++d) cells[size_t(d)] = std::int64_t((hi[d] - lo[d]) / cell) + 1;
+  std::vector<std::int64_t> key(static_cast<size_t>(n));
+  for (Index i = 0; i < n; ++i) {
+    std::int64_t k = 0;
+    for (int d = D - 1; d >= 0; --d)
+      k = k * cells[size_t(d)] + std::clamp<std::int64_t>(std::int64_t((X.position(i, d) - lo[d]) / cell), 0, cells[size_t(d)] - 1);
+    key[size_t(i)] = k;
+  }
+  std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return key[size_t(a)] < key[size_t(b)]; });
+  return order;
+}
+
+// Puts a cloud into cell order for the scope of one step and back into the caller's order at its end (also
+// when the step throws), so that callers, output and checkpoints never see the step's order.
+template <int D> class CellOrderScope {
+public:
+  CellOrderScope(ParticleCloud<D>& X, const std::vector<Index>& order) : X_(X), order_(order) { X_.permute(order_); }
+  ~CellOrderScope() { restore(); }
+  void restore() {
+    if (done_) return;
+    std::vector<Index> back(order_.size());
+    for (size_t k = 0; k < order_.size(); ++k) back[size_t(order_[k])] = Index(k);
+    X_.permute(back);
+    done_ = true;
+  }
+
+private:
+  ParticleCloud<D>& X_;
+  const std::vector<Index>& order_;
+  bool done_ = false;
+};
+
 double since(clk::time_point& t) {
   const auto now = clk::now();
   const double s = std::chrono::duration<double>(now - t).count();
@@ -118,7 +175,12 @@ double since(clk::time_point& t) {
 template <int D> struct IsphSolver<D>::Impl {
   std::unique_ptr<Operator<D>> ppeLaplacian, viscousLaplacian, gradient;
   bool sameLaplacian = false;
-  std::vector<Index> walls;           // indices of wall particles
+  // Cell order (see reorder in step 0): order[k] is the caller's index of the particle the step calls k.
+  // fluid, walls and wallVelocity are in cell order. Identity when reordering is off.
+  std::vector<Index> order;
+  std::vector<char> fluid;
+  std::vector<Index> walls;           // indices (cell order) of wall particles
+  std::vector<Vec<D>> wallVelocity;
   Eigen::VectorXd pressureGuess;      // warm start: the last solution, extrapolated linearly in time
   Eigen::VectorXd lastPressure;       // the last PPE solution
   double lastDt = 0;
@@ -139,8 +201,9 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
   if (!impl_->sameLaplacian)
     impl_->viscousLaplacian = reg.make<D>(s_.viscousLaplacian, OperatorKind::Laplacian, s_.viscousParameters);
   impl_->gradient = reg.make<D>(s_.gradient, OperatorKind::Gradient);
-  for (Index i = 0; i < cloud_.size(); ++i)
-    if (!isFluid_[size_t(i)]) impl_->walls.push_back(i);
+  std::vector<Index> identity(size_t(cloud_.size()));
+  std::iota(identity.begin(), identity.end(), Index(0));
+  useOrder(std::move(identity));
   cloud_.vector("velocity");
   cloud_.scalar("pressure");
   if (s_.shifting) cloud_.vector("shift");
@@ -151,7 +214,10 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
 template <int D> IsphSolver<D>::~IsphSolver() = default;
 
 template <int D> std::vector<std::string> IsphSolver<D>::activeModules() const {
-  std::vector<std::string> m{"neighbours", "stencils(" + s_.ppeLaplacian + ", " + s_.gradient + ")"};
+  std::vector<std::string> m;
+  if (s_.reorderParticles) m.push_back("cellOrder");
+  m.push_back("neighbours");
+  m.push_back("stencils(" + s_.ppeLaplacian + ", " + s_.gradient + ")");
   if (!impl_->walls.empty()) m.push_back("walls(mirror ties in PPE, no-slip extension)");
   m.push_back(s_.viscosity > 0 ? "predictor(viscous: " + s_.viscousLaplacian + ")" : "predictor(inviscid)");
   if (s_.bodyForce.squaredNorm() > 0) m.push_back("bodyForce");
@@ -175,14 +241,11 @@ template <int D> StepInfo IsphSolver<D>::step() {
   auto& X = cloud_;
   const Index n = X.size();
   const double h = s_.hOverDx * s_.dx, rho = s_.density;
-  auto& u = X.vector("velocity");
-  auto& p = X.scalar("pressure");
-  const auto& fluid = isFluid_;
-  const auto& walls = impl_->walls;
 
   // time step
   double umax = s_.referenceVelocity;
-  for (Index i = 0; i < n; ++i) umax = std::max(umax, fluid[size_t(i)] ? u.row(i).norm() : wallVelocity_[size_t(i)].norm());
+  for (Index i = 0; i < n; ++i)
+    umax = std::max(umax, isFluid_[size_t(i)] ? X.vector("velocity").row(i).norm() : wallVelocity_[size_t(i)].norm());
   double dt = umax > 0 ? s_.cfl * h / umax : s_.dtMax;
   if (s_.viscosity > 0) dt = std::min(dt, s_.viscousNumber * h * h / s_.viscosity);
   dt = std::min(dt, s_.dtMax);
@@ -191,10 +254,22 @@ template <int D> StepInfo IsphSolver<D>::step() {
                                                        "set deltaT or a reference velocity");
   info.dt = dt;
 
+  // 0. cell order: the step works on the particles sorted by cell (neighbours close in memory, PPE rows
+  // banded). The order is renewed with the preconditioner (which depends on the row order), so between two
+  // renewals every step uses the same order, and the order depends on the positions only (restarts repeat it).
+  auto& im = *impl_;
+  if (s_.reorderParticles && im.preconditionerAge >= s_.ppePreconditionerInterval) useOrder(cellOrder<D>(X, h));
+  CellOrderScope<D> inCellOrder(X, im.order);
+  auto& u = X.vector("velocity");
+  auto& p = X.scalar("pressure");
+  const auto& fluid = im.fluid;
+  const auto& walls = im.walls;
+  const auto& wallVelocity = im.wallVelocity;
+
   // 1. neighbours and stencils
   const auto nl = buildNeighbourList<D>(X, s_.domain, {s_.kernel, h, s_.backend});
   info.neighbourCount.resize(size_t(n));
-  for (Index i = 0; i < n; ++i) info.neighbourCount[size_t(i)] = int(nl.count(i));
+  for (Index i = 0; i < n; ++i) info.neighbourCount[size_t(im.order[size_t(i)])] = int(nl.count(i));
   info.timings.neighbours = since(t);
   const Stencil lapP = impl_->ppeLaplacian->build(X, nl);
   const Stencil lapVOwn = impl_->sameLaplacian ? Stencil() : impl_->viscousLaplacian->build(X, nl);
@@ -219,7 +294,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
     for (size_t k = 0; k < walls.size(); ++k) {
       Vec<D> vm = Vec<D>::Zero();
       for (Index q = ties.offset[k]; q < ties.offset[k + 1]; ++q) vm += ties.weight[size_t(q)] * v.row(ties.source[size_t(q)]).transpose();
-      v.row(walls[k]) = (2.0 * wallVelocity_[size_t(walls[k])] - vm).transpose();
+      v.row(walls[k]) = (2.0 * wallVelocity[size_t(walls[k])] - vm).transpose();
     }
   };
   extend(u);
@@ -260,12 +335,13 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // reused for several steps: the particles move by a fraction of dx per step, so an earlier step's
   // preconditioner stays a good one. It is refreshed every ppePreconditionerInterval steps, or when the
   // iteration count doubles.
-  auto& im = *impl_;
+  // The warm start is kept in the caller's order (like the checkpointed state), and taken into cell order here.
   if (im.pressureGuess.size() != n) im.pressureGuess = Eigen::VectorXd::Zero(n);
   Eigen::VectorXd guess = im.pressureGuess;
   // linear extrapolation in time: measured 6 % fewer iterations on the Re = 100 cavity (12.3 -> 11.5 per step)
   if (im.lastPressure.size() == n && im.lastDt > 0) // p(t+dt) ~ p + dt/dt_last (p - p_last)
     guess += (dt / im.lastDt) * (im.pressureGuess - im.lastPressure);
+  guess = gather(guess, im.order);
   Eigen::VectorXd pn = guess;
   if (b.norm() > 0) {
     auto solveOnce = [&](Eigen::VectorXd& x) {
@@ -306,7 +382,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   p = pn;
   im.lastPressure = std::move(im.pressureGuess);
   im.lastDt = dt;
-  im.pressureGuess = pn;
+  im.pressureGuess = scatter(pn, im.order);
   info.timings.ppeSolve = since(t);
 
   // 6. projection and move
@@ -380,14 +456,30 @@ template <int D> StepInfo IsphSolver<D>::step() {
   ++step_;
   info.step = step_;
   info.time = time_;
-  info.kineticEnergy = kineticEnergy();
   double md = 0, ms = 0;
   for (Index i = 0; i < n; ++i)
     if (fluid[size_t(i)]) { md = std::max(md, std::abs(div[i])); ms = std::max(ms, u.row(i).norm()); }
   info.maxDivergence = md;
   info.maxSpeed = ms;
+  inCellOrder.restore();
+  info.kineticEnergy = kineticEnergy();
   info.timings.other += since(t);
   return info;
+}
+
+template <int D> void IsphSolver<D>::useOrder(std::vector<Index> order) {
+  auto& im = *impl_;
+  im.order = std::move(order);
+  const size_t n = im.order.size();
+  im.fluid.resize(n);
+  im.wallVelocity.resize(n);
+  im.walls.clear();
+  for (size_t k = 0; k < n; ++k) {
+    im.fluid[k] = isFluid_[size_t(im.order[k])];
+    im.wallVelocity[k] = wallVelocity_[size_t(im.order[k])];
+    if (!im.fluid[k]) im.walls.push_back(Index(k));
+  }
+  im.preconditionerAge = std::max<long>(im.preconditionerAge, s_.ppePreconditionerInterval); // rows reordered
 }
 
 template <int D> typename IsphSolver<D>::CarriedState IsphSolver<D>::carriedState() const {

@@ -9,6 +9,7 @@
 
 #include <map>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace sph {
@@ -89,6 +90,25 @@ public:
       if (o.hasVector(k)) g.bottomRows(n1) = o.vector(k);
       f = std::move(g);
     }
+  }
+
+  // Reorder the particles: particle k becomes the old particle order[k] (every field follows). order must be a
+  // permutation of 0..size()-1.
+  void permute(const std::vector<Index>& order) {
+    SPH_CHECK(Index(order.size()) == size(), "permutation of " << order.size() << " for " << size() << " particles");
+    const Index n = size();
+    auto rows = [&](const auto& a) {
+      std::decay_t<decltype(a)> b(a.rows(), a.cols());
+      for (Index k = 0; k < n; ++k) b.row(k) = a.row(order[size_t(k)]);
+      return b;
+    };
+    position = rows(position);
+    volume = rows(volume);
+    for (auto& [k, f] : scalars) f = rows(f);
+    for (auto& [k, f] : vectors) f = rows(f);
+    std::vector<int> m(static_cast<size_t>(n));
+    for (Index k = 0; k < n; ++k) m[size_t(k)] = marker[size_t(order[size_t(k)])];
+    marker = std::move(m);
   }
 
   PositionArray position;

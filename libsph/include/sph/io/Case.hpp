@@ -152,6 +152,7 @@ struct SolverSettings {
   double ppeTolerance = 1e-8;
   int ppeMaxIterations = 2000;
   std::string ppePreconditioner = "ilut";
+  bool reorderParticles = true;
   ShiftingSettings shifting;
   double viscousNumber = 0.125;        // dt <= viscousNumber h^2 / nu
   double referenceVelocity = 0.0;      // velocity scale for dt before the flow develops (0: from walls)

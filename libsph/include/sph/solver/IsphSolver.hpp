@@ -3,6 +3,8 @@
 // the pressure Poisson matrix itself.
 //
 // One step (dt adaptive: min(cfl h / U, viscousNumber h^2 / nu, dtMax)):
+//   0. the particles are put into cell order (cells of side h, row-major) for the step and back at its end;
+//      the order is renewed whenever the PPE preconditioner is
 //   1. neighbour list; stencils of the chosen models (PPE Laplacian, viscous Laplacian, corrected gradient)
 //   2. wall ties: each wall particle w has a mirror point m(w) in the fluid (reflection of x_w in every wall
 //      direction it lies beyond; a corner particle is reflected through the corner); MLS weights psi_wk from
@@ -41,6 +43,7 @@ template <int D> struct IsphSettings {
   double ppeTolerance = 1e-8;
   int ppeMaxIterations = 2000;
   std::string ppePreconditioner = "ilut"; // ilut or amg (sph/solver/PressurePreconditioner.hpp)
+  bool reorderParticles = true; // work in cell order (step 0); results are returned in the caller's order
   int ppePreconditionerInterval = 10; // steps between preconditioner refreshes (also when iterations double)
   bool shifting = true;
   double shiftA = 2.0, shiftR = 0.2, shiftN = 4.0, maxShift = 0.1;
@@ -106,6 +109,7 @@ public:
   bool preconditionerRebuildDue() const;
 
 private:
+  void useOrder(std::vector<Index> order); // the particle order of the next steps (see step 0)
   struct Impl;
   std::unique_ptr<Impl> impl_;
   IsphSettings<D> s_;
