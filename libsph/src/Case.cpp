@@ -216,8 +216,9 @@ Schema solverSchema() {
   Schema ppe;
   ppe.optional("tolerance", Spec::number().greaterThan(0), 1e-8, "relative residual of the pressure solve")
       .optional("maxIterations", Spec::integer().greaterThan(0), 2000, "iteration limit of the pressure solve")
-      .optional("preconditioner", Spec::oneOf(pressurePreconditionerNames()), "ilut",
-                "ilut (Eigen IncompleteLUT) or amg (hypre BoomerAMG: flat iteration counts at large N)");
+      .optional("preconditioner", Spec::oneOf(pressurePreconditionerNames()), "auto",
+                "ilut (Eigen IncompleteLUT), amg (hypre BoomerAMG: flat iteration counts at large N), or auto (amg "
+                "above 30000 particles)");
   Schema shifting;
   shifting.optional("enabled", Spec::boolean(), true, "Fickian particle shifting on/off")
       .optional("A", Spec::number().greaterThan(0), 2.0, "diffusion coefficient D = A h |u| dt")
@@ -556,7 +557,7 @@ void extractSolver(MapView m, SolverSettings& s) {
   const MapView ppe = m.sub("ppe");
   s.ppeTolerance = ppe.num("tolerance", 1e-8);
   s.ppeMaxIterations = int(ppe.integer("maxIterations", 2000));
-  s.ppePreconditioner = ppe.str("preconditioner", "ilut");
+  s.ppePreconditioner = ppe.str("preconditioner", "auto");
   const MapView sh = m.sub("shifting");
   s.shifting.enabled = sh.flag("enabled", true);
   s.shifting.A = sh.num("A", 2.0);

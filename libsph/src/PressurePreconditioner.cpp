@@ -6,14 +6,20 @@
 namespace sph {
 
 const std::vector<std::string>& pressurePreconditionerNames() {
-  static const std::vector<std::string> names{"ilut", "amg"};
+  static const std::vector<std::string> names{"auto", "ilut", "amg"};
   return names;
 }
 
-std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::string& name) {
-  if (name == "ilut") return makeIlutPreconditioner();
-  if (name == "amg") return makeBoomerAmgPreconditioner();
-  throw UserError("unknown pressure preconditioner '" + name + "'", "valid: ilut, amg");
+std::string resolvePressurePreconditioner(const std::string& name, Index unknowns) {
+  if (name != "auto") return name;
+  return unknowns > kAutoAmgAbove ? "amg" : "ilut";
+}
+
+std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::string& name, Index unknowns) {
+  const std::string resolved = resolvePressurePreconditioner(name, unknowns);
+  if (resolved == "ilut") return makeIlutPreconditioner();
+  if (resolved == "amg") return makeBoomerAmgPreconditioner();
+  throw UserError("unknown pressure preconditioner '" + name + "'", "valid: auto, ilut, amg");
 }
 
 } // namespace sph

@@ -151,7 +151,7 @@ struct ShiftingSettings {
 struct SolverSettings {
   double ppeTolerance = 1e-8;
   int ppeMaxIterations = 2000;
-  std::string ppePreconditioner = "ilut";
+  std::string ppePreconditioner = "auto";
   bool reorderParticles = true;
   ShiftingSettings shifting;
   double viscousNumber = 0.125;        // dt <= viscousNumber h^2 / nu

@@ -42,7 +42,7 @@ template <int D> struct IsphSettings {
   double cfl = 0.2, viscousNumber = 0.125, dtMax = 1e300, dtFixed = 0.0, referenceVelocity = 0.0;
   double ppeTolerance = 1e-8;
   int ppeMaxIterations = 2000;
-  std::string ppePreconditioner = "ilut"; // ilut or amg (sph/solver/PressurePreconditioner.hpp)
+  std::string ppePreconditioner = "auto"; // auto, ilut or amg (sph/solver/PressurePreconditioner.hpp)
   bool reorderParticles = true; // work in cell order (step 0); results are returned in the caller's order
   int ppePreconditionerInterval = 10; // steps between preconditioner refreshes (also when iterations double)
   bool shifting = true;

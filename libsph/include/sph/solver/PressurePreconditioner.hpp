@@ -9,9 +9,15 @@
 //         (1 + 1e-4): the PPE matrix is singular (constants are its null space, closed by the zero-mean rank-one
 //         term outside the matrix), and the coarsest-level direct solve of a singular matrix returns garbage.
 //
+//   auto  ilut up to kAutoAmgAbove unknowns, amg above. Measured (sphBench --only isph, periodic Taylor-Green,
+//         same run): at N = 1e4 ilut needs 17.7 iterations and amg 6, but ilut's PPE solve is 1.7x faster; at
+//         N = 1e5 ilut needs 50.7 and amg 7.3, and amg's solve is 4.1x faster. The switch sits between them.
+//
 // Both expect the PPE rows with positive diagonals (IsphSolver assembles -Laplacian in the fluid rows), which
 // is the sign convention algebraic multigrid needs (an M-matrix-like operator); ILUT is invariant to row signs.
 #pragma once
+#include "sph/core/Types.hpp"
+
 #include <Eigen/Sparse>
 
 #include <memory>
@@ -36,7 +42,9 @@ public:
 
 // Names accepted by makePressurePreconditioner, for the schema's "valid: ..." list.
 const std::vector<std::string>& pressurePreconditionerNames();
-std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::string& name);
+inline constexpr Index kAutoAmgAbove = 30000;
+std::string resolvePressurePreconditioner(const std::string& name, Index unknowns); // "auto" -> ilut or amg
+std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::string& name, Index unknowns);
 std::unique_ptr<PressurePreconditioner> makeIlutPreconditioner();
 std::unique_ptr<PressurePreconditioner> makeBoomerAmgPreconditioner();
 
