@@ -338,7 +338,7 @@ void extractControl(MapView m, ControlSettings& c, Errors& errors) {
     if (c.application == Application::Isph)
       errors.emplace_back(m.where("endTime"), "missing required key 'endTime'", "required by application isph");
     c.endTime = c.startTime;
-    m.node["endTime"] = yaml::numberNode(c.startTime);
+    if (m.node.IsMap()) m.node["endTime"] = yaml::numberNode(c.startTime); // (not a mapping: reported)
   } else if (end) {
     c.endTime = *end;
     if (c.endTime < c.startTime)

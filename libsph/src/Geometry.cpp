@@ -2,7 +2,9 @@
 #include "sph/io/Geometry.hpp"
 
 #include "sph/io/ParticleFile.hpp"
+#include "sph/neighbours/CoincidentParticles.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -47,7 +49,19 @@ template <int D> struct Footprint {
   }
 };
 
+std::atomic<Index> gParticleLimit{100'000'000};
+
+// "(0.05, 0.15)"
+template <int D> std::string formatPoint(const Vec<D>& p) {
+  std::string s = "(";
+  for (int k = 0; k < D; ++k) s += (k ? ", " : "") + formatNumber(p[k]);
+  return s + ")";
+}
+
 } // namespace
+
+Index particleLimit() { return gParticleLimit.load(); }
+void setParticleLimit(Index limit) { gParticleLimit.store(limit); }
 
 std::optional<Index> latticeCells(double length, double dx) {
   if (!(dx > 0) || !std::isfinite(length)) return std::nullopt;
@@ -107,14 +121,27 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
   std::vector<Vec<D>> site, pos; // undisturbed lattice site (for painting) and final position
   std::vector<double> vol;
   std::vector<int> mark;
+  std::vector<int> regionOf, lineOf; // per particle: its region and (file regions) its CSV line, for messages
 
-  for (const Region& reg : g.regions) {
+  for (size_t r = 0; r < g.regions.size(); ++r) {
+    const Region& reg = g.regions[r];
     ParticleCloud<D> part;
+    std::vector<int> partLines;
     std::optional<Footprint<D>> footprint;
     if (reg.type == RegionType::Box) {
       const Vec<D> lo = toVec<D>(reg.min), hi = toVec<D>(reg.max);
       Eigen::Matrix<Index, D, 1> n;
       bool ok = true;
+      // Count first (as a double: the product may not fit an integer), so a huge lattice is refused unbuilt.
+      double count = 1;
+      for (int k = 0; k < D; ++k) count *= std::max(1.0, std::floor((hi[k] - lo[k]) / dx + 0.5));
+      if (!(count + double(site.size()) <= double(particleLimit()))) {
+        errors.emplace_back(reg.where, "region '" + reg.name + "' would make the geometry " +
+                                           formatNumber(count + double(site.size())) + " particles at spacing " +
+                                           formatNumber(dx) + ", more than the limit of " + std::to_string(particleLimit()),
+                            "check geometry.spacing and the box size");
+        break;
+      }
       for (int k = 0; k < D; ++k) {
         const auto cells = latticeCells(hi[k] - lo[k], dx);
         if (!cells) {
@@ -183,8 +210,14 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
       opt.hi = g.domainMax;
       opt.key = reg.whereFile.key;
       const size_t before = errors.size();
-      part = readParticleFile<D>(reg.filePath, opt, errors);
+      part = readParticleFile<D>(reg.filePath, opt, errors, &partLines);
       if (errors.size() != before) continue;
+      if (!(double(part.size()) + double(site.size()) <= double(particleLimit()))) {
+        errors.emplace_back(reg.whereFile, "region '" + reg.name + "' would make the geometry " +
+                                               std::to_string(part.size() + Index(site.size())) +
+                                               " particles, more than the limit of " + std::to_string(particleLimit()));
+        break;
+      }
     }
 
     // Paint: this box region replaces earlier particles on its footprint.
@@ -196,12 +229,16 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
         pos[w] = pos[i];
         vol[w] = vol[i];
         mark[w] = mark[i];
+        regionOf[w] = regionOf[i];
+        lineOf[w] = lineOf[i];
         ++w;
       }
       site.resize(w);
       pos.resize(w);
       vol.resize(w);
       mark.resize(w);
+      regionOf.resize(w);
+      lineOf.resize(w);
     }
 
     std::mt19937_64 rng(reg.disorder ? reg.disorder->seed : 0);
@@ -216,7 +253,32 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
       pos.push_back(p);
       vol.push_back(part.volume[i]);
       mark.push_back(part.marker[size_t(i)]);
+      regionOf.push_back(int(r));
+      lineOf.push_back(size_t(i) < partLines.size() ? partLines[size_t(i)] : 0);
     }
+  }
+
+  // Coincident particles: reported at the later one (its CSV line, or its region), naming the earlier one.
+  if (errors.size() == errorsBefore) {
+    const size_t maxReported = 20;
+    const auto pairs = findCoincidentParticles<D>(pos, domain, coincidenceTolerance() * dx, maxReported + 1);
+    for (size_t q = 0; q < pairs.size() && q < maxReported; ++q) {
+      const size_t a = size_t(pairs[q].earlier), b = size_t(pairs[q].later);
+      const Region& ra = g.regions[size_t(regionOf[a])];
+      const Region& rb = g.regions[size_t(regionOf[b])];
+      ErrorLocation where = rb.where;
+      if (rb.type == RegionType::File) where = ErrorLocation{rb.filePath, lineOf[b], lineOf[b] > 0 ? 1 : 0, rb.whereFile.key};
+      std::string other;
+      if (ra.type == RegionType::File && lineOf[a] > 0)
+        other = regionOf[a] == regionOf[b] ? "the particle on line " + std::to_string(lineOf[a])
+                                           : "line " + std::to_string(lineOf[a]) + " of region '" + ra.name + "'";
+      else other = "a particle of region '" + ra.name + "'";
+      errors.emplace_back(where, "particle " + formatPoint<D>(pos[b]) + " coincides with " + other + ": distance " +
+                                     formatNumber(pairs[q].distance) + " < " + formatNumber(coincidenceTolerance()) + " dx",
+                          "remove one of the two");
+    }
+    if (pairs.size() > maxReported)
+      errors.emplace_back(g.where, "more coincident particles, stopping after " + std::to_string(maxReported));
   }
 
   if (site.empty() && errors.size() == errorsBefore)

@@ -66,8 +66,10 @@ std::string formatNumber(double v) {
 } // namespace
 
 template <int D>
-ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOptions& opt, std::vector<UserError>& errors) {
+ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOptions& opt, std::vector<UserError>& errors,
+                                  std::vector<int>* lines) {
   ParticleCloud<D> cloud;
+  if (lines) lines->clear();
   const size_t before = errors.size();
   auto fail = [&](int line, int col, const std::string& msg, const std::string& hint = {}) {
     if (errors.size() - before == opt.maxErrors) {
@@ -195,6 +197,7 @@ ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOpt
     pos.push_back(p);
     vol.push_back(v);
     mark.push_back(m);
+    if (lines) lines->push_back(lineNo);
   }
   cloud.resize(Index(pos.size()));
   for (size_t i = 0; i < pos.size(); ++i) {
@@ -207,7 +210,7 @@ ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOpt
 
 template <int D> ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOptions& options) {
   std::vector<UserError> errors;
-  ParticleCloud<D> c = readCsvParticles<D>(path, options, errors);
+  ParticleCloud<D> c = readCsvParticles<D>(path, options, errors, nullptr);
   if (!errors.empty()) throw UserErrors(std::move(errors));
   return c;
 }
@@ -251,11 +254,16 @@ ParticleCloud<D> readVtpWithOptions(const std::string& path, const ParticleFileO
 
 template <int D>
 ParticleCloud<D> readParticleFile(const std::string& path, const ParticleFileOptions& options,
-                                  std::vector<UserError>& errors) {
+                                  std::vector<UserError>& errors, std::vector<int>* lines) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
-  if (ext == ".csv") return readCsvParticles<D>(path, options, errors);
-  if (ext == ".vtp") return readVtpWithOptions<D>(path, options, errors);
+  if (lines) lines->clear();
+  if (ext == ".csv") return readCsvParticles<D>(path, options, errors, lines);
+  if (ext == ".vtp") {
+    ParticleCloud<D> c = readVtpWithOptions<D>(path, options, errors);
+    if (lines) lines->assign(size_t(c.size()), 0);
+    return c;
+  }
   errors.emplace_back(ErrorLocation{path, 0, 0, options.key}, "unsupported particle file type '" + ext + "'",
                       "valid: .csv, .vtp");
   return {};
@@ -263,10 +271,10 @@ ParticleCloud<D> readParticleFile(const std::string& path, const ParticleFileOpt
 
 #define SPH_INSTANTIATE_PARTICLE_FILE(D)                                                                      \
   template ParticleCloud<D> readCsvParticles<D>(const std::string&, const ParticleFileOptions&,                \
-                                                std::vector<UserError>&);                                    \
+                                                std::vector<UserError>&, std::vector<int>*);                 \
   template ParticleCloud<D> readCsvParticles<D>(const std::string&, const ParticleFileOptions&);               \
   template ParticleCloud<D> readParticleFile<D>(const std::string&, const ParticleFileOptions&,                \
-                                                std::vector<UserError>&);
+                                                std::vector<UserError>&, std::vector<int>*);
 SPH_INSTANTIATE_PARTICLE_FILE(2)
 SPH_INSTANTIATE_PARTICLE_FILE(3)
 #undef SPH_INSTANTIATE_PARTICLE_FILE

@@ -8,7 +8,9 @@
 // lattice site lies inside its footprint, so walls can be a full box overwritten by the fluid box.
 // Optional disorder moves each particle by a uniform random amount in [-eps dx, eps dx] per coordinate,
 // drawn from std::mt19937_64 seeded with the region's seed (deterministic). All particles must lie in the
-// domain box; an empty result is an error.
+// domain box; an empty result is an error, and so are two particles closer than coincidenceTolerance() dx
+// (a duplicated line in a particle file, a file region laid over a box region) and a geometry of more than
+// particleLimit() particles (a typo such as `spacing: 1e-7` is refused before any memory is taken).
 #pragma once
 #include "sph/core/ParticleCloud.hpp"
 #include "sph/io/Case.hpp"
@@ -24,6 +26,14 @@ namespace sph {
 template <int D> ParticleCloud<D> buildParticles(const Case& c);
 // Same, appending errors instead of throwing (used by loadCase to collect everything at once).
 template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<UserError>& errors);
+
+// Largest number of particles a geometry may generate (default 100 000 000). setParticleLimit changes it for
+// the whole process (the fuzz targets lower it to keep every input fast).
+Index particleLimit();
+void setParticleLimit(Index limit);
+
+// Two particles closer than this many particle spacings are "coincident" (1e-6).
+constexpr double coincidenceTolerance() { return 1e-6; }
 
 // The domain box (min, max, periodic flags) of the case.
 template <int D> Box<D> domainBox(const Case& c);

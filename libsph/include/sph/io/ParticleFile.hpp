@@ -24,17 +24,19 @@ struct ParticleFileOptions {
   size_t maxErrors = 20;              // stop collecting after this many errors in one file
 };
 
-// Read a CSV particle file; errors are appended to `errors` (the returned cloud is then partial).
+// Read a CSV particle file; errors are appended to `errors` (the returned cloud is then partial). If `lines`
+// is given, it receives the 1-based file line of each particle (for later located messages).
 template <int D>
 ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOptions& options,
-                                  std::vector<UserError>& errors);
+                                  std::vector<UserError>& errors, std::vector<int>* lines = nullptr);
 // Same, throwing sph::UserErrors.
 template <int D> ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOptions& options = {});
 
 // Dispatch on the extension: .csv -> readCsvParticles, .vtp -> readVtpParticles (sph/io/VtkWriter.hpp) with
-// the same defaults and checks (a VTP file without volume/marker arrays gets the option defaults).
+// the same defaults and checks (a VTP file without volume/marker arrays gets the option defaults). `lines`
+// (optional) receives each particle's CSV line, or 0 for VTP points (which have no line).
 template <int D>
 ParticleCloud<D> readParticleFile(const std::string& path, const ParticleFileOptions& options,
-                                  std::vector<UserError>& errors);
+                                  std::vector<UserError>& errors, std::vector<int>* lines = nullptr);
 
 } // namespace sph
