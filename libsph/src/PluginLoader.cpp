@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <dlfcn.h>
 #include <filesystem>
+#include <optional>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -51,6 +52,15 @@ void PluginLoader::load(const std::string& pathOrId) {
   const std::string canonical = fs::weakly_canonical(path, ec).string();
   if (std::find(loaded_.begin(), loaded_.end(), canonical) != loaded_.end()) return;
   if (!fs::exists(path)) throw UserError("plugin library '" + path + "' not found");
+  try {
+    open(path, canonical);
+  } catch (...) {
+    if (std::find(refused_.begin(), refused_.end(), canonical) == refused_.end()) refused_.push_back(canonical);
+    throw;
+  }
+}
+
+void PluginLoader::open(const std::string& path, const std::string& canonical) {
   void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!h) throw UserError("cannot load plugin '" + path + "': " + dlerror());
   using Fn = const PluginDescriptor* (*)();
@@ -74,6 +84,7 @@ void PluginLoader::load(const std::string& pathOrId) {
 }
 
 void PluginLoader::loadAll() {
+  std::optional<UserError> firstRefusal;
   for (const auto& d : searchPath()) {
     std::error_code ec;
     if (!fs::is_directory(d, ec)) continue;
@@ -85,9 +96,18 @@ void PluginLoader::loadAll() {
     std::sort(files.begin(), files.end());
     for (const auto& f : files) {
       std::error_code ec2;
-      if (std::find(loaded_.begin(), loaded_.end(), fs::weakly_canonical(f, ec2).string()) == loaded_.end()) load(f);
+      const std::string canonical = fs::weakly_canonical(f, ec2).string();
+      if (std::find(loaded_.begin(), loaded_.end(), canonical) != loaded_.end() ||
+          std::find(refused_.begin(), refused_.end(), canonical) != refused_.end())
+        continue;
+      try {
+        load(f);
+      } catch (const UserError& e) {
+        if (!firstRefusal) firstRefusal = e;
+      }
     }
   }
+  if (firstRefusal) throw *firstRefusal;
 }
 
 void PluginLoader::ensureModel(const std::string& name) {

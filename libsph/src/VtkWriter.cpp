@@ -5,8 +5,12 @@
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
+#include <vtkExecutive.h>
 #include <vtkIdTypeArray.h>
+#include <vtkLogger.h>
 #include <vtkNew.h>
+#include <vtkOutputWindow.h>
+#include <vtkSmartPointer.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -29,17 +33,51 @@ namespace sph {
 
 namespace {
 
-// Collects the messages of ErrorEvents of a VTK object (instead of printing them to stderr).
+// Collects the messages of ErrorEvents of a VTK object (instead of printing them to stderr), each reduced to
+// one line: VTK's "ERROR: In <source>, line N\n<Class> (0x...): " prefix is dropped.
 class ErrorCatcher : public vtkCommand {
 public:
   static ErrorCatcher* New() { return new ErrorCatcher; }
   void Execute(vtkObject*, unsigned long, void* data) override {
     std::string m = data ? static_cast<const char*>(data) : "unknown VTK error";
-    while (!m.empty() && (m.back() == '\n' || m.back() == ' ')) m.pop_back();
+    if (const size_t p = m.find("): "); p != std::string::npos && m.rfind("ERROR: In ", 0) == 0) m = m.substr(p + 3);
+    std::replace(m.begin(), m.end(), '\n', ' ');
+    while (!m.empty() && m.back() == ' ') m.pop_back();
     if (!message.empty()) message += "; ";
     message += m;
   }
   std::string message;
+};
+
+// While alive, VTK messages that no observer takes (e.g. the XML parser's "no element found ... at line 8")
+// are collected here instead of being printed: VTK's logger echoes them to stderr, so its stderr verbosity
+// is turned off meanwhile; the previous output window and verbosity are restored afterwards.
+class CapturingOutputWindow : public vtkOutputWindow {
+public:
+  static CapturingOutputWindow* New() { return new CapturingOutputWindow; }
+  void DisplayText(const char* text) override {
+    if (text) catcher->Execute(nullptr, vtkCommand::ErrorEvent, const_cast<char*>(text));
+  }
+  vtkNew<ErrorCatcher> catcher;
+};
+class CaptureVtkOutput {
+public:
+  CaptureVtkOutput() : previous_(vtkOutputWindow::GetInstance()), verbosity_(vtkLogger::GetCurrentVerbosityCutoff()) {
+    vtkOutputWindow::SetInstance(window_);
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
+  }
+  ~CaptureVtkOutput() {
+    vtkLogger::SetStderrVerbosity(verbosity_);
+    vtkOutputWindow::SetInstance(previous_);
+  }
+  CaptureVtkOutput(const CaptureVtkOutput&) = delete;
+  CaptureVtkOutput& operator=(const CaptureVtkOutput&) = delete;
+  const std::string& message() const { return window_->catcher->message; }
+
+private:
+  vtkSmartPointer<vtkOutputWindow> previous_;
+  vtkLogger::Verbosity verbosity_;
+  vtkNew<CapturingOutputWindow> window_;
 };
 
 std::string shortestDouble(double v) {
@@ -180,16 +218,21 @@ void writeVtp(const std::string& path, const ParticleCloud<D>& cloud, const std:
 template <int D> ParticleCloud<D> readVtpParticles(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw UserError("cannot read '" + path + "': no such file");
+  CaptureVtkOutput captured;
   vtkNew<vtkXMLPolyDataReader> r;
-  vtkNew<ErrorCatcher> errors;
+  vtkNew<ErrorCatcher> errors, pipelineErrors; // the executive's "returned failure" adds nothing: not shown
   r->AddObserver(vtkCommand::ErrorEvent, errors);
+  r->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, pipelineErrors);
   if (!r->CanReadFile(path.c_str()))
     throw UserError("cannot read '" + path + "': not a VTK XML PolyData (.vtp) file");
   r->SetFileName(path.c_str());
   r->Update();
   vtkPolyData* poly = r->GetOutput();
-  if (r->GetErrorCode() != 0 || !errors->message.empty() || !poly)
-    throw UserError("cannot read '" + path + "'", errors->message.empty() ? "VTK reader failed" : errors->message);
+  if (r->GetErrorCode() != 0 || !errors->message.empty() || !captured.message().empty() || !poly) {
+    std::string why = captured.message();
+    if (!errors->message.empty()) why += (why.empty() ? "" : "; ") + errors->message;
+    throw UserError("cannot read '" + path + "'", why.empty() ? "VTK reader failed" : why);
+  }
 
   const Index n = poly->GetNumberOfPoints();
   ParticleCloud<D> c(n);

@@ -10,11 +10,13 @@
 #include <vtkSmartPointer.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -60,15 +62,16 @@ struct Result {
   std::string out, err;
 };
 
-// Run sphRun with `args` (already quoted as needed); the plugin search path is the build tree's only.
-Result sphRun(const std::string& args) {
+// Run sphRun with `args` (already quoted as needed); the plugin search path is the build tree's only, unless
+// `pluginPath` gives SPH_PLUGIN_PATH.
+Result sphRun(const std::string& args, const std::string& pluginPath = "") {
   static int counter = 0;
   const fs::path dir = kBin / "test-tmp" / "SphRunTest";
   fs::create_directories(dir);
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
   const fs::path out = dir / ("stdout_" + tag), err = dir / ("stderr_" + tag);
-  const std::string cmd = "env -u SPH_PLUGIN_PATH '" + kSphRun.string() + "' " + args + " >'" + out.string() + "' 2>'" +
-                          err.string() + "'";
+  const std::string env = pluginPath.empty() ? "env -u SPH_PLUGIN_PATH" : "env SPH_PLUGIN_PATH='" + pluginPath + "'";
+  const std::string cmd = env + " '" + kSphRun.string() + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   Result r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -200,6 +203,41 @@ TEST(SphRun, MissingPluginNamesThePathLookedFor) {
   EXPECT_TRUE(contains(r.err, "looked for " + looked)) << r.err;
   EXPECT_TRUE(contains(r.err, "available plugin ids: ")) << r.err;
   EXPECT_TRUE(contains(r.err, "FullInverse2")) << r.err;
+}
+
+TEST(SphRun, WrongAbiPluginIsRefusedOnce) {
+  // The test plugin directory holds only sphplugin_WrongAbi.so (ABI 999): named in libs, it is refused with
+  // its path and ABI, once, and the real plugins after it on the search path still load (no cascade of
+  // "unknown model" errors).
+  const std::string testPlugins = (kBin / "test-plugins").string();
+  const Result r = sphRun("-case '" + dataCase("wrongAbiPlugin").string() + "' --validate", testPlugins);
+  EXPECT_EQ(r.exitCode, 1);
+  const std::string so = (kBin / "test-plugins" / "sphplugin_WrongAbi.so").string();
+  EXPECT_TRUE(contains(r.err, "/system/controlDict.yaml:6:8: controlDict.libs[0]: plugin '" + so +
+                              "' has plugin ABI 999, this libsph expects 1 (rebuild it against libsph "))
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+// Every malformed case of the corpus (tests/data/cases, all but the valid ones) is refused by sphRun with exit
+// code 1 and only `<case>/...: ` lines (one line per error), never an internal error or a crash.
+TEST(SphRun, EveryMalformedCorpusCaseExitsOneWithLocatedLines) {
+  const std::set<std::string> valid{"base", "csvImport", "isphSettings"};
+  const std::string testPlugins = (kBin / "test-plugins").string();
+  int malformed = 0;
+  for (const auto& entry : fs::directory_iterator(kSource / "tests" / "data" / "cases")) {
+    const std::string name = entry.path().filename().string();
+    if (!entry.is_directory() || valid.count(name)) continue;
+    ++malformed;
+    const Result r = sphRun("-case '" + entry.path().string() + "' --validate", name == "wrongAbiPlugin" ? testPlugins : "");
+    EXPECT_EQ(r.exitCode, 1) << name << "\n" << r.err;
+    EXPECT_FALSE(r.err.empty()) << name;
+    std::istringstream lines(r.err);
+    for (std::string line; std::getline(lines, line);)
+      EXPECT_EQ(line.rfind(entry.path().string() + (name == "missingFile" ? ": " : "/"), 0), 0u) << name << ": " << line;
+    EXPECT_FALSE(contains(r.err, "internal error")) << name << "\n" << r.err;
+  }
+  EXPECT_GE(malformed, 30);
 }
 
 TEST(SphRun, UnknownInputAndWriteField) {

@@ -395,3 +395,113 @@ TEST(CaseTest, DescribeSolverAndSampleFiles) {
   EXPECT_NE(ref.find("      file: a string, required"), std::string::npos) << ref;
   EXPECT_NE(ref.find("  viscousLaplacian: a string, optional"), std::string::npos) << ref;
 }
+
+// ---- particle files and geometry (the malformed-case corpus, continued) -------------------------------------
+
+TEST(CaseTest, InfCoordinateInCsv) {
+  expectOnlyError("infCsv", "particles.csv", 3, 1, "geometry.regions[0].file", "non-finite value 'inf' in column 'x'");
+}
+
+TEST(CaseTest, DuplicateParticleInCsv) {
+  expectOnlyError("duplicateCsv", "particles.csv", 4, 1, "geometry.regions[0].file",
+                  "particle (0.25, 0.25) coincides with the particle on line 2: distance 0 < 1e-06 dx");
+}
+
+TEST(CaseTest, FileParticleCoincidesWithBoxParticle) {
+  expectOnlyError("fileOverBox", "probes.csv", 2, 1, "geometry.regions[1].file",
+                  "particle (0.55, 0.45) coincides with a particle of region 'water'");
+}
+
+TEST(CaseTest, CsvParticleOutsideDomain) {
+  expectOnlyError("csvOutsideDomain", "particles.csv", 3, 1, "geometry.regions[0].file",
+                  "particle outside the domain: x = 1.5 not in [0, 1]");
+}
+
+TEST(CaseTest, CsvWrongFieldCount) {
+  expectOnlyError("csvFieldCount", "particles.csv", 3, 1, "geometry.regions[0].file", "expected 2 fields, got 3");
+}
+
+TEST(CaseTest, CsvUndefinedMarker) {
+  const UserError e = expectOnlyError("csvUndefinedMarker", "particles.csv", 3, 11, "geometry.regions[0].file",
+                                      "marker 'lidd' is not defined");
+  EXPECT_EQ(e.hint(), "valid: fluid, wall");
+}
+
+TEST(CaseTest, EmptyCsvFile) {
+  expectOnlyError("emptyCsv", "particles.csv", 1, 1, "geometry.regions[0].file", "empty file, expected a header line");
+}
+
+TEST(CaseTest, MissingParticleFile) {
+  const UserError e = expectOnlyError("missingParticleFile", "constant/geometry.yaml", 8, 11, "geometry.regions[0].file",
+                                      "missing file nowhere.csv");
+  EXPECT_EQ(e.hint(), "path is relative to the case directory");
+}
+
+TEST(CaseTest, CsvDimensionMismatch3d) {
+  expectOnlyError("dimensionMismatch3d", "particles.csv", 1, 1, "geometry.regions[0].file",
+                  "missing column 'z' (dimension mismatch: the case is 3-dimensional)");
+}
+
+// A VTP file has no line numbers: the error is `<file>: <key>: ...` with the reader's reason.
+TEST(CaseTest, VtpFileThatIsNotVtk) {
+  const auto errors = loadErrors("vtpNotVtk");
+  ASSERT_EQ(errors.size(), 1u);
+  const std::string file = caseDir("vtpNotVtk") + "/particles.vtp";
+  EXPECT_EQ(std::string(errors[0].what()),
+            file + ": geometry.regions[0].file: cannot read '" + file + "': not a VTK XML PolyData (.vtp) file");
+}
+
+TEST(CaseTest, TruncatedVtpFile) {
+  const auto errors = loadErrors("vtpTruncated");
+  ASSERT_EQ(errors.size(), 1u);
+  const std::string what = errors[0].what();
+  EXPECT_EQ(what.rfind(caseDir("vtpTruncated") + "/particles.vtp: geometry.regions[0].file: cannot read '", 0), 0u) << what;
+  EXPECT_NE(errors[0].hint().find("Error parsing XML in stream at line 8"), std::string::npos) << what;
+  EXPECT_EQ(what.find('\n'), std::string::npos) << what; // one line
+}
+
+TEST(CaseTest, VtpDimensionMismatch) {
+  const auto errors = loadErrors("vtpDimensionMismatch");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].message().find("dimension mismatch: 3D points in 2D case"), std::string::npos) << errors[0].what();
+  EXPECT_EQ(errors[0].hint(), "point 1 has z = 0.5");
+}
+
+TEST(CaseTest, BoxRegionOutsideDomain) {
+  expectOnlyError("boxOutsideDomain", "constant/geometry.yaml", 9, 10, "geometry.regions[0].max",
+                  "region 'water' extends outside the domain: max[0] = 1.2 > domain.max[0] = 1");
+}
+
+TEST(CaseTest, InvertedDomain) {
+  expectOnlyError("domainInverted", "constant/geometry.yaml", 4, 8, "geometry.domain.max",
+                  "domain.max[1] must be > domain.min[1], got 0 <= 1");
+}
+
+TEST(CaseTest, OutOfRangeDeltaT) {
+  expectOnlyError("negativeDeltaT", "system/controlDict.yaml", 7, 9, "controlDict.deltaT", "must be > 0, got -0.01");
+}
+
+TEST(CaseTest, OutOfRangeDisorder) {
+  expectOnlyError("disorderTooLarge", "constant/geometry.yaml", 12, 16, "geometry.regions[0].disorder.epsilon",
+                  "must be <= 0.5, got 0.8");
+}
+
+TEST(CaseTest, TooManyParticlesIsRefusedBeforeAllocating) {
+  const UserError e = expectOnlyError("tooManyParticles", "constant/geometry.yaml", 6, 5, "geometry.regions[0]",
+                                      "region 'water' would make the geometry 1e+14 particles at spacing 1e-07, more than "
+                                      "the limit of 100000000");
+  EXPECT_EQ(e.hint(), "check geometry.spacing and the box size");
+}
+
+TEST(CaseTest, DocumentThatIsNotAMapping) {
+  expectOnlyError("notAMapping", "system/controlDict.yaml", 1, 1, "controlDict", "expected a mapping, got 'operators'");
+}
+
+TEST(CaseTest, ParticleLimitIsAdjustable) {
+  const Index saved = particleLimit();
+  setParticleLimit(99); // base makes 100
+  const UserError e = expectOnlyError("base", "constant/geometry.yaml", 6, 5, "geometry.regions[0]",
+                                      "would make the geometry 100 particles at spacing 0.1, more than the limit of 99");
+  setParticleLimit(saved);
+  EXPECT_EQ(buildParticles<2>(loadCase(caseDir("base"))).size(), 100);
+}

@@ -1,0 +1,4 @@
+density: 1
+fields:
+  f:
+    expression: sin(pi*x)*cos(pi*y)
