@@ -64,7 +64,8 @@ ParameterSet Registry::resolve(const ModelEntry& e, const ParameterSet& given) {
   ParameterSet p;
   for (const auto& d : e.info.parameters) p[d.name] = d.defaultValue;
   for (const auto& [k, v] : given) {
-    auto it = std::find_if(e.info.parameters.begin(), e.info.parameters.end(), [&](auto& d) { return d.name == k; });
+    const std::string& name = k; // clang 14 cannot capture a structured binding
+    auto it = std::find_if(e.info.parameters.begin(), e.info.parameters.end(), [&](auto& d) { return d.name == name; });
     if (it == e.info.parameters.end()) {
       std::string valid;
       for (const auto& d : e.info.parameters) valid += (valid.empty() ? "" : ", ") + d.name;
