@@ -7,7 +7,8 @@
 # coverage), seeds each target's corpus from the shipped cases/ and tests/data/cases files (mode byte + file
 # text, as the targets expect) plus fuzz/regressions/<target>, and runs each target with -max_total_time,
 # -timeout and -rss_limit_mb. The corpus grows in BUILD_DIR/fuzz-corpus/<target> across runs; crashing inputs
-# are written to BUILD_DIR/fuzz-artifacts/<target>/ and make the script exit non-zero.
+# are written to BUILD_DIR/fuzz-artifacts/<target>/ and make the script exit non-zero. Third-party leaks are
+# suppressed as documented in scripts/lsan.supp.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 seconds=${1:-60}
@@ -23,8 +24,8 @@ CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithD
 ninja -C "$build" -j"$jobs" fuzzCaseLoader fuzzParticleFile
 
 # Seeds: one file per shipped case file, prefixed with the mode byte of the target that reads it.
-seed() { # dir mode file
-  local out="$1/$(printf '%s' "$3" | sha1sum | cut -c1-16)"
+seed() { # prefix mode file: writes <prefix>/<hash of the file name> (prefix "dir/3d-" adds to the name)
+  local out="$1$([ "${1: -1}" = - ] || echo /)$(printf '%s' "$3" | sha1sum | cut -c1-16)"
   { printf "\\x$(printf '%02x' "$2")"; cat "$3"; } >"$out"
 }
 caseMode() {
@@ -42,17 +43,16 @@ for t in "${targets[@]}"; do
     [ "$m" -ge 0 ] || continue
     if [ "$t" = caseLoader ]; then
       seed "$seeds" "$m" "$f"
-    elif [ "$m" -ge 6 ]; then # particle files: 2D and 3D, CSV (mode 0/1) or VTP (2/3)
-      base=$([ "$m" = 7 ] && echo 2 || echo 0)
-      seed "$seeds" "$base" "$f"
-      seed "$seeds/" "$((base + 1))" "$f" 2>/dev/null || true
-      cp "$seeds/$(printf '%s' "$f" | sha1sum | cut -c1-16)" "$seeds/3d-$(printf '%s' "$f" | sha1sum | cut -c1-16)"
-      printf "\\x$(printf '%02x' $((base + 1)))" | dd of="$seeds/3d-$(printf '%s' "$f" | sha1sum | cut -c1-16)" bs=1 count=1 conv=notrunc status=none
+    elif [ "$m" -ge 6 ]; then # particle files: 2D and 3D (mode bit 0), CSV or VTP (bit 1)
+      vtp=$([ "$m" = 7 ] && echo 2 || echo 0)
+      seed "$seeds" "$vtp" "$f"
+      seed "$seeds/3d-" "$((vtp + 1))" "$f"
     fi
   done < <(find cases tests/data/cases -type f \( -name '*.yaml' -o -name '*.csv' -o -name '*.vtp' \) | sort)
   [ -d "fuzz/regressions/$t" ] && cp fuzz/regressions/"$t"/* "$seeds"/ 2>/dev/null || true
   echo "== $t: $(ls "$seeds" | wc -l) seeds, ${seconds}s"
   exe="$build/bin/fuzz$(tr '[:lower:]' '[:upper:]' <<<"${t:0:1}")${t:1}"
+  LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}" \
   "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
     -artifact_prefix="$build/fuzz-artifacts/$t/" "$build/fuzz-corpus/$t" "$seeds"
 done

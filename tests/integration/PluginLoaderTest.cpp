@@ -136,3 +136,22 @@ TEST(PluginLoader, AbiMismatchIsRefused) {
   EXPECT_FALSE(r.contains("WRONG_ABI_MODEL")); // its register function was not called
   EXPECT_TRUE(loader.loaded().empty());
 }
+
+TEST(PluginLoader, RefusedLibraryOnThePathDoesNotHideTheOthers) {
+  // The wrong-ABI test plugin comes first on the path: loadAll still loads every real plugin after it, then
+  // reports the refusal once; a second loadAll skips the refused library.
+  const char* old = std::getenv("SPH_PLUGIN_PATH");
+  const std::string saved = old ? old : "";
+  setenv("SPH_PLUGIN_PATH", kTestPluginDir.c_str(), 1);
+  Registry r;
+  PluginLoader loader(r);
+  const std::string msg = userErrorOf([&] { loader.loadAll(); });
+  EXPECT_TRUE(contains(msg, "sphplugin_WrongAbi.so' has plugin ABI 999")) << msg;
+  EXPECT_TRUE(r.contains("FULL_INVERSE2"));
+  EXPECT_FALSE(r.contains("WRONG_ABI_MODEL"));
+  ASSERT_EQ(loader.refused().size(), 1u);
+  EXPECT_NO_THROW(loader.loadAll());
+  EXPECT_NO_THROW(loader.ensureModel("CORRECTED_GRADIENT"));
+  if (old) setenv("SPH_PLUGIN_PATH", saved.c_str(), 1);
+  else unsetenv("SPH_PLUGIN_PATH");
+}
