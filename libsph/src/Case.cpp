@@ -4,6 +4,7 @@
 // To add a key: add it to the file's schema function below (type, default, description), then read it in
 // the matching extract function. To add a file (as system/solver.yaml was): a schema function, an extract
 // function and one loadFile(...) call in loadCase.
+#include "sph/solver/PressurePreconditioner.hpp"
 #include "sph/io/Case.hpp"
 
 #include "sph/io/Geometry.hpp"
@@ -124,6 +125,10 @@ Spec::Check expressionCheck(int dim) {
 // ---- schemas ----------------------------------------------------------------------------------------------
 
 Schema controlSchema() {
+  Schema checkpoint;
+  checkpoint.optional("interval", Spec::number().greaterThan(0), "simulation time between checkpoints (default: none)")
+      .optional("steps", Spec::integer().atLeast(1), "steps between checkpoints (default: none)")
+      .optional("keep", Spec::integer().atLeast(1), 3, "how many of the newest checkpoints are kept");
   Schema s;
   s.optional("application", Spec::oneOf(applicationNames()), "operators", "what to run: operator evaluation or the ISPH solver")
       .required("dimension", Spec::integer().atLeast(2).atMost(3), "space dimension, 2 or 3")
@@ -135,7 +140,9 @@ Schema controlSchema() {
       .optional("threads", Spec::integer().atLeast(0), 0, "worker threads, 0 = all")
       .optional("libs", Spec::listOf(Spec::string()), std::vector<std::string>{}, "plugin ids to load")
       .optional("writeFields", Spec::listOf(Spec::string()), std::vector<std::string>{}, "fields to write")
-      .optional("progress", Spec::boolean(), true, "print progress");
+      .optional("progress", Spec::boolean(), true, "print progress")
+      .optional("checkpoint", Spec::mapping(checkpoint), YAML::Node(YAML::NodeType::Map),
+                "isph checkpoints in <case>/checkpoints (one is also written at the end and on a stop)");
   return s;
 }
 
@@ -208,7 +215,9 @@ Schema physicsSchema(int dim) {
 Schema solverSchema() {
   Schema ppe;
   ppe.optional("tolerance", Spec::number().greaterThan(0), 1e-8, "relative residual of the pressure solve")
-      .optional("maxIterations", Spec::integer().greaterThan(0), 2000, "iteration limit of the pressure solve");
+      .optional("maxIterations", Spec::integer().greaterThan(0), 2000, "iteration limit of the pressure solve")
+      .optional("preconditioner", Spec::oneOf(pressurePreconditionerNames()), "ilut",
+                "ilut (Eigen IncompleteLUT) or amg (hypre BoomerAMG: flat iteration counts at large N)");
   Schema shifting;
   shifting.optional("enabled", Spec::boolean(), true, "Fickian particle shifting on/off")
       .optional("A", Spec::number().greaterThan(0), 2.0, "diffusion coefficient D = A h |u| dt")
@@ -362,6 +371,10 @@ void extractControl(MapView m, ControlSettings& c, Errors& errors) {
         c.writeFieldsWhere.push_back(yaml::locate(wf[i], m.file, m.keyOf("writeFields") + "[" + std::to_string(i) + "]"));
       }
   c.progress = m.flag("progress", true);
+  const MapView cp = m.sub("checkpoint");
+  c.checkpoint.interval = cp.optNum("interval");
+  if (cp.has("steps")) c.checkpoint.steps = cp.integer("steps", 1);
+  c.checkpoint.keep = int(cp.integer("keep", 3));
 }
 
 void extractSchemes(MapView m, SchemeSettings& s, Errors& errors) {
@@ -541,6 +554,7 @@ void extractSolver(MapView m, SolverSettings& s) {
   const MapView ppe = m.sub("ppe");
   s.ppeTolerance = ppe.num("tolerance", 1e-8);
   s.ppeMaxIterations = int(ppe.integer("maxIterations", 2000));
+  s.ppePreconditioner = ppe.str("preconditioner", "ilut");
   const MapView sh = m.sub("shifting");
   s.shifting.enabled = sh.flag("enabled", true);
   s.shifting.A = sh.num("A", 2.0);

@@ -53,6 +53,11 @@ struct ControlSettings {
   std::vector<std::string> writeFields;
   std::vector<ErrorLocation> writeFieldsWhere; // where each writeFields entry was written
   bool progress = true;
+  struct Checkpointing {
+    std::optional<double> interval; // simulation time between checkpoints
+    std::optional<long> steps;      // steps between checkpoints
+    int keep = 3;                   // newest checkpoints kept
+  } checkpoint;
 };
 
 const std::vector<std::string>& operatorKindNames(); // "interpolation", "gradient", "laplacian", "hessian"
@@ -146,6 +151,7 @@ struct ShiftingSettings {
 struct SolverSettings {
   double ppeTolerance = 1e-8;
   int ppeMaxIterations = 2000;
+  std::string ppePreconditioner = "ilut";
   ShiftingSettings shifting;
   double viscousNumber = 0.125;        // dt <= viscousNumber h^2 / nu
   double referenceVelocity = 0.0;      // velocity scale for dt before the flow develops (0: from walls)

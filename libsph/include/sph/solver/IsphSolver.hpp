@@ -12,7 +12,7 @@
 //   4. predictor   u*_i = u_i + dt (nu lap u_i + g)                                  (fluid rows)
 //   5. PPE         sum_k a_ik (p_k - p_i) = (rho/dt) div u*_i                          (fluid rows; a = PPE stencil)
 //                  p_w - sum_k psi_wk p_k = rho g . (x_w - m(w))                        (wall rows: dp/dn = rho g.n)
-//      assembled in one sparse matrix, solved by BiCGSTAB + ILUT (refreshed every few steps) from the previous
+//      assembled in one sparse matrix, solved by BiCGSTAB + ILUT or AMG (refreshed every few steps) from the previous
 //      pressure. Rows sum to zero, so the constant is the null space: the zero-mean constraint closes the system
 //      as a rank-one term (A + 1 w^T) p = b (w = fluid volume fractions), which spreads the incompatibility of
 //      the non-symmetric system uniformly, like a Lagrange multiplier.
@@ -40,7 +40,8 @@ template <int D> struct IsphSettings {
   double cfl = 0.2, viscousNumber = 0.125, dtMax = 1e300, dtFixed = 0.0, referenceVelocity = 0.0;
   double ppeTolerance = 1e-8;
   int ppeMaxIterations = 2000;
-  int ppePreconditionerInterval = 10; // steps between ILUT refreshes (also refreshed when iterations double)
+  std::string ppePreconditioner = "ilut"; // ilut or amg (sph/solver/PressurePreconditioner.hpp)
+  int ppePreconditionerInterval = 10; // steps between preconditioner refreshes (also when iterations double)
   bool shifting = true;
   double shiftA = 2.0, shiftR = 0.2, shiftN = 4.0, maxShift = 0.1;
   Box<D> domain; // walls are the non-periodic faces of this box
@@ -63,6 +64,7 @@ struct StepInfo {
   bool ppeConverged = true;
   Index illConditionedRows = 0;
   Index wallReflections = 0; // fluid particles put back inside after crossing a wall face
+  std::vector<int> neighbourCount; // per particle: neighbours in this step's list (for the health guard)
   StepTimings timings;
 };
 
@@ -85,6 +87,23 @@ public:
   // Velocity of every particle with walls holding their no-slip extension (for probes and output).
   const ParticleCloud<D>& cloud() const { return cloud_; }
   double smoothingLength() const { return s_.hOverDx * s_.dx; }
+
+  // Restart (sph/io/Checkpoint.hpp). Besides the cloud, one step hands the next: time, step count, the PPE
+  // warm start with what it is extrapolated from, and the preconditioner schedule (age, iterations of its first solve). The preconditioner's
+  // factors are not part of it: after setCarriedState() the next step rebuilds them. preconditionerRebuildDue()
+  // is true when the next step rebuilds them anyway, by its schedule; a run restarted from a state saved there
+  // takes exactly the steps of the uninterrupted run, bit for bit.
+  struct CarriedState {
+    double time = 0;
+    long step = 0;
+    Eigen::VectorXd pressureGuess, lastPressure; // warm start and the solution before it (extrapolation)
+    double lastDt = 0;
+    long preconditionerAge = 0;
+    int preconditionerIterations = 0;
+  };
+  CarriedState carriedState() const;
+  void setCarriedState(const CarriedState& state);
+  bool preconditionerRebuildDue() const;
 
 private:
   struct Impl;
