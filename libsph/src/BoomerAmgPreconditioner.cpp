@@ -50,13 +50,16 @@ public:
     std::vector<HYPRE_Int> sizes(rowCount);
     std::vector<HYPRE_BigInt> rows(rowCount), cols(nonZeros);
     std::vector<double> values(nonZeros);
+    // diagonal shift: the singular PPE matrix would break the coarsest-level solve. Its size follows the
+    // smallest non-zero eigenvalue of the PPE relative to its diagonal, ~ 1/N: a fixed 1e-4 gave 6, 7.3 and
+    // 23 iterations at N = 1e4, 1e5, 1e6 (sphBench isph), because it distorts the smoothest modes at large N.
+    const double shift = std::min(1e-4, 1.0 / double(std::max<HYPRE_BigInt>(n_, 1)));
     for (HYPRE_BigInt i = 0; i < n_; ++i) {
       rows[size_t(i)] = i;
       sizes[size_t(i)] = HYPRE_Int(A.outerIndexPtr()[i + 1] - A.outerIndexPtr()[i]);
       for (auto q = A.outerIndexPtr()[i]; q < A.outerIndexPtr()[i + 1]; ++q) {
         cols[size_t(q)] = A.innerIndexPtr()[q];
-        // diagonal shift: the singular PPE matrix would break the coarsest-level solve
-        values[size_t(q)] = A.innerIndexPtr()[q] == i ? A.valuePtr()[q] * (1.0 + 1e-4) : A.valuePtr()[q];
+        values[size_t(q)] = A.innerIndexPtr()[q] == i ? A.valuePtr()[q] * (1.0 + shift) : A.valuePtr()[q];
       }
     }
     HYPRE_IJMatrixSetRowSizes(ij_, sizes.data());

@@ -6,7 +6,7 @@
 //   amg   hypre BoomerAMG (LLNL; Debian libhypre-dev), one V-cycle per application: HMIS coarsening,
 //         extended+i interpolation, l1-Gauss-Seidel smoothing. Its iteration count stays nearly flat in N, which
 //         is what the solve needs at 10^5..10^6 particles. It is set up on A with its diagonal scaled by
-//         (1 + 1e-4): the PPE matrix is singular (constants are its null space, closed by the zero-mean rank-one
+//         (1 + min(1e-4, 1/N)): the PPE matrix is singular (constants are its null space, closed by the zero-mean rank-one
 //         term outside the matrix), and the coarsest-level direct solve of a singular matrix returns garbage.
 //
 //   auto  ilut up to kAutoAmgAbove unknowns, amg above. Measured (sphBench --only isph, periodic Taylor-Green,
