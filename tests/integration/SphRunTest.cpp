@@ -2,6 +2,8 @@
 // a temporary directory) runs and writes a .pvd + .vtp that VTK's own reader opens with the expected arrays;
 // every kind of bad input (typo in a key, wrong type, unknown model, missing plugin, unknown field) exits 1 with
 // a `file:line:col: key:` message; --validate and --list-plugins.
+#include "../support/SphRunProcess.hpp"
+
 #include <gtest/gtest.h>
 
 #include <vtkDataArray.h>
@@ -22,69 +24,22 @@
 #include <unistd.h>
 
 namespace fs = std::filesystem;
+using namespace sph::test;
 
 namespace {
 
-const fs::path kSource = SPH_SOURCE_DIR;
-const fs::path kBin = SPH_BINARY_DIR;
-const fs::path kSphRun = kBin / "bin" / "sphRun";
+using Result = RunResult;
 
 fs::path dataCase(const std::string& name) { return kSource / "tests" / "data" / "cases" / name; }
 
-fs::path freshDir(const std::string& name) {
-  const fs::path d = kBin / "test-tmp" / "SphRunTest" / name;
-  fs::remove_all(d);
-  fs::create_directories(d.parent_path());
-  return d;
-}
-
 // A copy of `from` at test-tmp/SphRunTest/<name> (runs write VTK/ and postProcessing/ into the case).
 fs::path copyCase(const fs::path& from, const std::string& name) {
-  const fs::path d = freshDir(name);
+  const fs::path d = freshDir("SphRunTest", name);
   fs::copy(from, d, fs::copy_options::recursive);
   return d;
 }
 
-std::string readText(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-void writeText(const fs::path& p, const std::string& text) {
-  std::ofstream f(p);
-  f << text;
-}
-
-struct Result {
-  int exitCode = -1;
-  std::string out, err;
-};
-
-// Run sphRun with `args` (already quoted as needed); the plugin search path is the build tree's only, unless
-// `pluginPath` gives SPH_PLUGIN_PATH.
-Result sphRun(const std::string& args, const std::string& pluginPath = "") {
-  static int counter = 0;
-  const fs::path dir = kBin / "test-tmp" / "SphRunTest";
-  fs::create_directories(dir);
-  const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
-  const fs::path out = dir / ("stdout_" + tag), err = dir / ("stderr_" + tag);
-  const std::string env = pluginPath.empty() ? "env -u SPH_PLUGIN_PATH" : "env SPH_PLUGIN_PATH='" + pluginPath + "'";
-  const std::string cmd = env + " '" + kSphRun.string() + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = readText(out);
-  r.err = readText(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
-
 Result runCase(const fs::path& dir, const std::string& extra = "") { return sphRun("-case '" + dir.string() + "' " + extra); }
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 vtkSmartPointer<vtkPolyData> readVtp(const fs::path& p) {
   auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();

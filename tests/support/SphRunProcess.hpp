@@ -51,7 +51,9 @@ struct RunResult {
 // A background sphRun: start() returns at once; finish() waits and collects the output.
 class SphRunProcess {
 public:
-  explicit SphRunProcess(std::string args) : args_(std::move(args)) {}
+  // pluginPath, when given, becomes SPH_PLUGIN_PATH; otherwise the variable is unset.
+  explicit SphRunProcess(std::string args, std::string pluginPath = "")
+      : args_(std::move(args)), pluginPath_(std::move(pluginPath)) {}
   void start() {
     static int counter = 0;
     const fs::path dir = kBin / "test-tmp" / "sphRunOutput";
@@ -61,7 +63,8 @@ public:
     err_ = dir / ("stderr_" + tag);
     pid_ = ::fork();
     if (pid_ == 0) {
-      ::unsetenv("SPH_PLUGIN_PATH");
+      if (pluginPath_.empty()) ::unsetenv("SPH_PLUGIN_PATH");
+      else ::setenv("SPH_PLUGIN_PATH", pluginPath_.c_str(), 1);
       const std::string cmd = "exec '" + kSphRun.string() + "' " + args_ + " >'" + out_.string() + "' 2>'" + err_.string() + "'";
       ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
       ::_exit(127);
@@ -91,7 +94,7 @@ public:
   }
 
 private:
-  std::string args_;
+  std::string args_, pluginPath_;
   fs::path out_, err_;
   pid_t pid_ = -1;
   bool exited_ = false;
@@ -99,8 +102,8 @@ private:
 };
 
 // Run sphRun with `args` (already quoted as needed) to completion.
-inline RunResult sphRun(const std::string& args) {
-  SphRunProcess p(args);
+inline RunResult sphRun(const std::string& args, const std::string& pluginPath = "") {
+  SphRunProcess p(args, pluginPath);
   p.start();
   return p.finish();
 }
