@@ -343,7 +343,11 @@ template <int D> StepInfo IsphSolver<D>::step() {
     guess += (dt / im.lastDt) * (im.pressureGuess - im.lastPressure);
   guess = gather(guess, im.order);
   Eigen::VectorXd pn = guess;
-  if (b.norm() > 0) {
+  const double bNorm = b.norm();
+  if (!std::isfinite(bNorm)) { // a non-finite right-hand side (a blown-up predictor) is a failed solve, not a zero one
+    info.ppeConverged = false;
+    info.ppeResidual = bNorm;
+  } else if (bNorm > 0) {
     auto solveOnce = [&](Eigen::VectorXd& x) {
       Eigen::Index iters = s_.ppeMaxIterations;
       double tol = s_.ppeTolerance;
