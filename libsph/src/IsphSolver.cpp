@@ -244,8 +244,9 @@ template <int D> StepInfo IsphSolver<D>::step() {
 
   // time step
   double umax = s_.referenceVelocity;
+  const auto& velocity = X.vector("velocity");
   for (Index i = 0; i < n; ++i)
-    umax = std::max(umax, isFluid_[size_t(i)] ? X.vector("velocity").row(i).norm() : wallVelocity_[size_t(i)].norm());
+    umax = std::max(umax, isFluid_[size_t(i)] ? velocity.row(i).norm() : wallVelocity_[size_t(i)].norm());
   double dt = umax > 0 ? s_.cfl * h / umax : s_.dtMax;
   if (s_.viscosity > 0) dt = std::min(dt, s_.viscousNumber * h * h / s_.viscosity);
   dt = std::min(dt, s_.dtMax);
@@ -373,7 +374,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
     if (fresh) im.preconditionerIterations = iters;
     ++im.preconditionerAge;
     info.ppeIterations = iters;
-    info.ppeResidual = (Ac * pn - b).norm() / b.norm();
+    info.ppeResidual = (Ac * pn - b).norm() / bNorm;
     info.ppeConverged = ok || info.ppeResidual <= 10 * s_.ppeTolerance;
   } else {
     pn.setZero();
