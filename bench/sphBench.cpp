@@ -9,7 +9,7 @@
 //   stencils    Operator::build of NORMAL, PART_INVERSE2, FULL_INVERSE2, FULL_INVERSE2_HESSIAN, CORRECTED_GRADIENT
 //   stream      STREAM-like triad a = b + s c over three arrays whose total size is >= 4 x the last-level cache
 //   apply       Stencil::apply of the FULL_INVERSE2 Laplacian (one component): time, bandwidth, fraction of triad
-//   isph        IsphSolver<2>::step() on a periodic Taylor-Green box (mean over --isph-steps after one warm-up)
+//   isph        IsphSolver<D>::step() on a periodic Taylor-Green box (3D: the same field, w = 0) (mean over --isph-steps after one warm-up)
 // Writes <out>/bench.csv and <out>/bench.md.
 #include "sph/core/Lattice.hpp"
 #include "sph/neighbours/NeighbourList.hpp"
@@ -74,13 +74,13 @@ const char* kUsage =
     "usage: sphBench [options]\n"
     "  --sizes 1e4,1e5,1e6   particle counts (rounded to n^D lattices); isph defaults to 1e4,1e5\n"
     "  --sizes-ITEM LIST     sizes for one item only (ITEM: neighbours, stencils, apply, isph)\n"
-    "  --dims 2,3            dimensions (isph is 2D only)\n"
+    "  --dims 2,3            dimensions\n"
     "  --threads 1,2         OpenMP thread counts\n"
     "  --repeat 3            runs per measurement; the minimum is reported\n"
     "  --out bench-results   output directory (bench.csv, bench.md)\n"
     "  --only LIST           subset of neighbours,stencils,apply,stream,isph (default all)\n"
     "  --isph-steps 3        timed ISPH steps (after one warm-up step)\n"
-    "  --ppe ilut,amg        PPE preconditioners compared by the isph item\n"
+    "  --ppe ilu0,ilut,amg   PPE preconditioners compared by the isph item\n"
     "  --stream-mib M        size of each STREAM array in MiB (default: total >= 4 x LLC, >= 2^25 doubles)\n";
 
 const std::vector<std::string> kItems{"neighbours", "stencils", "stream", "apply", "isph"};
@@ -90,7 +90,7 @@ struct Options {
   bool sizesGiven = false;
   std::vector<int> dims{2, 3}, threads{1, 2};
   int repeat = 3, isphSteps = 3;
-  std::vector<std::string> preconditioners{"ilut", "amg"}; // isph: PPE preconditioners to compare
+  std::vector<std::string> preconditioners{"ilu0", "ilut", "amg"}; // isph: PPE preconditioners to compare
   double streamMiB = 0;
   fs::path out = "bench-results";
   std::set<std::string> only{kItems.begin(), kItems.end()};
@@ -140,7 +140,7 @@ Options parseOptions(int argc, char** argv) {
       for (const auto& pc : splitList(v)) {
         const auto& names = pressurePreconditionerNames();
         if (std::find(names.begin(), names.end(), pc) == names.end())
-          throw UserError("--ppe: unknown preconditioner '" + pc + "'", "valid: ilut, amg");
+          throw UserError("--ppe: unknown preconditioner '" + pc + "'", "valid: ilu0, ilut, amg");
         o.preconditioners.push_back(pc);
       }
     }
@@ -489,9 +489,9 @@ void benchApply(const Options& o, const Registry& reg, double size, const std::m
   }
 }
 
-void benchIsph(const Options& o, const Registry& reg, double size, Results& res) {
-  constexpr int D = 2;
-  const Index m = std::max<Index>(8, Index(std::llround(std::sqrt(size))));
+// The 2D Taylor-Green vortex; in 3D the same field, independent of z (w = 0), in a periodic cube.
+template <int D> void benchIsph(const Options& o, const Registry& reg, double size, Results& res) {
+  const Index m = std::max<Index>(8, Index(std::llround(std::pow(size, 1.0 / D))));
   const double dx = 1.0 / double(m), twoPi = 2.0 * std::numbers::pi;
   IsphSettings<D> s;
   s.density = 1.0;
@@ -503,7 +503,7 @@ void benchIsph(const Options& o, const Registry& reg, double size, Results& res)
   s.kernel = KernelType::WendlandC2;
   s.domain.lo = Vec<D>::Zero();
   s.domain.hi = Vec<D>::Ones();
-  s.domain.periodic = {true, true};
+  s.domain.periodic.fill(true);
   for (const auto& pc : o.preconditioners)
   for (int t : o.threads) {
     s.ppePreconditioner = pc;
@@ -663,7 +663,7 @@ void writeMarkdown(const fs::path& file, const Results& res, const Options& o, d
            {"bytes_per_apply", "bytes/apply"}});
   }
   if (has("isph")) {
-    md << "## isph — IsphSolver<2>::step(), periodic Taylor-Green box, ν = 0.01, shifting on\n\n"
+    md << "## isph — IsphSolver<D>::step(), periodic Taylor-Green box (3D: the same field, w = 0), ν = 0.01, shifting on\n\n"
           "Per-step breakdown (StepTimings, ms, mean over the timed steps); the warm-up step also factorises "
           "the ILUT preconditioner (refreshed every 10 steps), the timed steps reuse it. `peak RSS Δ B/p` is the "
           "measured growth of the resident-set high-water mark over solver construction and all steps.\n\n";
@@ -714,14 +714,10 @@ int main(int argc, char** argv) {
         for (double size : o.sizesFor("apply"))
           if (fits(d, size * 1.5, "apply"))
             d == 2 ? benchApply<2>(o, reg, size, streamGBs, res) : benchApply<3>(o, reg, size, streamGBs, res);
-    if (on("isph")) {
-      const std::vector<double> sizes = o.sizesFor("isph");
-      if (std::find(o.dims.begin(), o.dims.end(), 2) == o.dims.end())
-        std::cerr << "sphBench: isph is 2D only and --dims has no 2; skipped\n";
-      else
-        for (double size : sizes)
-          if (fits(2, size * 3, "isph")) benchIsph(o, reg, size, res);
-    }
+    if (on("isph"))
+      for (int d : o.dims)
+        for (double size : o.sizesFor("isph"))
+          if (fits(d, size * 3, "isph")) d == 2 ? benchIsph<2>(o, reg, size, res) : benchIsph<3>(o, reg, size, res);
     const double wall = seconds(start, clk::now());
     writeCsv(o.out / "bench.csv", res);
     writeMarkdown(o.out / "bench.md", res, o, wall, loadBefore);

@@ -5,9 +5,14 @@
 # usage: scripts/compare_cavity_models.sh [CASE_DIR] [OUT_DIR] [THREADS] [END_TIME]
 #   CASE_DIR   default cases/lidDrivenCavityRe100
 #   OUT_DIR    default compare-<case name>  (one case copy per variant, summary.md, comparison.png)
-#   THREADS    default 2
+#   THREADS    default 2 (OpenMP threads per run)
 #   END_TIME   default: the case's endTime
-# Each variant's deviation from Ghia (RMS and max / U on both centrelines) and wall time come from its own run.
+#   VARIANTS   environment: which MODEL:SHIFT variants to run (default all six, shifting-on first), e.g.
+#              VARIANTS="FULL_INVERSE2:true"; a second call with the same OUT_DIR adds to the same summary
+#   JOBS=2     environment: runs at a time (default 1). On 2 cores, JOBS=2 THREADS=1 doubles the throughput of
+#              the ILUT-bound cavity runs (a 2-thread step is only ~1.2x faster than a 1-thread one).
+# Each variant's deviation from Ghia (RMS and max / U on both centrelines) and wall time come from its own run;
+# the shifting-on variants start first (without shifting the cavity runs blow up within a few L/U).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 case_dir="${1:-$root/cases/lidDrivenCavityRe100}"
@@ -15,21 +20,27 @@ name="$(basename "$case_dir")"
 out="${2:-compare-$name}"
 threads="${3:-2}"
 end="${4:-}"
+jobs="${JOBS:-1}"
 bin="${BUILD_DIR:-$root/build}/bin/sphRun"
 mkdir -p "$out"
-for model in NORMAL PART_INVERSE2 FULL_INVERSE2; do
-  for shift in true false; do
-    v="$out/${model}_shift-$shift"
-    rm -rf "$v"; mkdir -p "$v"
-    cp -r "$case_dir/system" "$case_dir/constant" "$v/"
-    sed -i "s/^laplacian: .*/laplacian: $model/" "$v/system/schemes.yaml"
-    sed -i "/^shifting:/,/^[a-z]/ s/enabled: .*/enabled: $shift/" "$v/system/solver.yaml"
-    [ "$shift" = true ] || sed -i "s/^writeFields: .*/writeFields: [velocity, pressure]/" "$v/system/controlDict.yaml"
-    args=(-case "$v" -threads "$threads" --no-progress)
-    [ -n "$end" ] && args+=(-endTime "$end")
-    echo "== $model, shifting $shift"
-    OMP_WAIT_POLICY=passive "$bin" "${args[@]}" > "$v/log.sphRun" 2>&1 || echo "   (failed: see $v/log.sphRun)"
-  done
+run_variant() { # model shift
+  local model="$1" shift="$2" v="$out/${1}_shift-$2"
+  rm -rf "$v"; mkdir -p "$v"
+  cp -r "$case_dir/system" "$case_dir/constant" "$v/"
+  sed -i "s/^laplacian: .*/laplacian: $model/" "$v/system/schemes.yaml"
+  sed -i "/^shifting:/,/^[a-z]/ s/enabled: .*/enabled: $shift/" "$v/system/solver.yaml"
+  [ "$shift" = true ] || sed -i "s/^writeFields: .*/writeFields: [velocity, pressure]/" "$v/system/controlDict.yaml"
+  local args=(-case "$v" -threads "$threads" --no-progress)
+  [ -n "$end" ] && args+=(-endTime "$end")
+  echo "== $model, shifting $shift ($(date +%T))"
+  "$bin" "${args[@]}" > "$v/log.sphRun" 2>&1 || echo "   ($model, shifting $shift failed: see $v/log.sphRun)"
+  echo "== $model, shifting $shift done ($(date +%T))"
+}
+variants="${VARIANTS:-NORMAL:true PART_INVERSE2:true FULL_INVERSE2:true NORMAL:false PART_INVERSE2:false FULL_INVERSE2:false}"
+for variant in $variants; do
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
+  run_variant "${variant%%:*}" "${variant##*:}" &
 done
+wait
 python3 "$root/scripts/plot_model_comparison.py" "$out" || echo "plotting skipped"
 cat "$out/summary.md"

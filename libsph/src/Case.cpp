@@ -217,8 +217,8 @@ Schema solverSchema() {
   ppe.optional("tolerance", Spec::number().greaterThan(0), 1e-8, "relative residual of the pressure solve")
       .optional("maxIterations", Spec::integer().greaterThan(0), 2000, "iteration limit of the pressure solve")
       .optional("preconditioner", Spec::oneOf(pressurePreconditionerNames()), "auto",
-                "ilut (Eigen IncompleteLUT), amg (hypre BoomerAMG: flat iteration counts at large N), or auto (amg "
-                "above 30000 particles)");
+                "ilu0 (zero-fill incomplete LU, set up every step), ilut (Eigen IncompleteLUT), amg (hypre "
+                "BoomerAMG: flat iteration counts at large N), or auto (ilu0 up to 20000 particles, amg above)");
   Schema shifting;
   shifting.optional("enabled", Spec::boolean(), true, "Fickian particle shifting on/off")
       .optional("A", Spec::number().greaterThan(0), 2.0, "diffusion coefficient D = A h |u| dt")

@@ -332,10 +332,10 @@ template <int D> StepInfo IsphSolver<D>::step() {
   const Eigen::VectorXd& b = sys.b;
   const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.fluidDiagonal};
   info.timings.ppeAssembly = since(t);
-  // BiCGSTAB (Eigen's implementation) with a preconditioner (ilut or amg, PressurePreconditioner.hpp) that is
-  // reused for several steps: the particles move by a fraction of dx per step, so an earlier step's
+  // BiCGSTAB (Eigen's implementation) with a preconditioner (ilu0, ilut or amg, PressurePreconditioner.hpp) that is
+  // reused for several steps (ilut, amg): the particles move by a fraction of dx per step, so an earlier step's
   // preconditioner stays a good one. It is refreshed every ppePreconditionerInterval steps, or when the
-  // iteration count doubles.
+  // iteration count doubles; one that is cheap to set up (ilu0) is set up at every step.
   // The warm start is kept in the caller's order (like the checkpointed state), and taken into cell order here.
   if (im.pressureGuess.size() != n) im.pressureGuess = Eigen::VectorXd::Zero(n);
   Eigen::VectorXd guess = im.pressureGuess;
@@ -356,9 +356,10 @@ template <int D> StepInfo IsphSolver<D>::step() {
       return std::make_pair(ok && tol <= s_.ppeTolerance, int(iters));
     };
     bool fresh = false;
-    if (im.preconditionerAge >= s_.ppePreconditionerInterval) {
+    const bool scheduled = im.preconditionerAge >= s_.ppePreconditionerInterval;
+    if (scheduled || im.preconditioner->refreshEveryStep()) { // the schedule also renews the cell order (step 0)
       im.preconditioner->compute(sys.A);
-      im.preconditionerAge = 0;
+      if (scheduled) im.preconditionerAge = 0;
       fresh = true;
     }
     auto [ok, iters] = solveOnce(pn);

@@ -6,20 +6,21 @@
 namespace sph {
 
 const std::vector<std::string>& pressurePreconditionerNames() {
-  static const std::vector<std::string> names{"auto", "ilut", "amg"};
+  static const std::vector<std::string> names{"auto", "ilu0", "ilut", "amg"};
   return names;
 }
 
 std::string resolvePressurePreconditioner(const std::string& name, Index unknowns) {
   if (name != "auto") return name;
-  return unknowns > kAutoAmgAbove ? "amg" : "ilut";
+  return unknowns > kAutoAmgAbove ? "amg" : "ilu0";
 }
 
 std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::string& name, Index unknowns) {
   const std::string resolved = resolvePressurePreconditioner(name, unknowns);
   if (resolved == "ilut") return makeIlutPreconditioner();
+  if (resolved == "ilu0") return makeIluZeroPreconditioner();
   if (resolved == "amg") return makeBoomerAmgPreconditioner();
-  throw UserError("unknown pressure preconditioner '" + name + "'", "valid: auto, ilut, amg");
+  throw UserError("unknown pressure preconditioner '" + name + "'", "valid: auto, ilu0, ilut, amg");
 }
 
 } // namespace sph

@@ -48,4 +48,4 @@ TEST_P(ThreadDeterminism, CavityStepsAreBitIdenticalOnOneAndTwoThreads) {
   EXPECT_TRUE(one == two) << "VTK output differs between 1 and 2 threads";
 }
 
-INSTANTIATE_TEST_SUITE_P(Preconditioners, ThreadDeterminism, ::testing::Values("ilut", "amg"));
+INSTANTIATE_TEST_SUITE_P(Preconditioners, ThreadDeterminism, ::testing::Values("ilu0", "ilut", "amg"));

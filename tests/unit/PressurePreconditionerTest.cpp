@@ -1,6 +1,8 @@
-// Pressure preconditioners (ilut, amg, auto): both make BiCGSTAB converge on a 2D Poisson matrix (5-point,
+// Pressure preconditioners (ilu0, ilut, amg, auto): each makes BiCGSTAB converge on a 2D Poisson matrix (5-point,
 // Dirichlet, positive diagonal as IsphSolver assembles it) in far fewer iterations than no preconditioner,
-// amg's count stays nearly flat under refinement while ilut's grows, and "auto" picks by size.
+// amg's count stays nearly flat under refinement while ilut's grows, ILU(0) is the exact LU where LU has no fill
+// (a non-symmetric tridiagonal matrix) and only approximate where it has (the 2D matrix, the control), and "auto"
+// picks by size.
 #include "sph/solver/PressurePreconditioner.hpp"
 
 #include "../support/UserErrorOf.hpp"
@@ -48,13 +50,15 @@ int iterationsWith(PressurePreconditioner& pre, int m) {
 
 } // namespace
 
-TEST(PressurePreconditioner, BothConvergeMuchFasterThanNone) {
+TEST(PressurePreconditioner, EachConvergesMuchFasterThanNone) {
   Identity none;
   const int plain = iterationsWith(none, 64);
-  for (const std::string name : {"ilut", "amg"}) {
+  // ILU(0) improves the 5-point Poisson condition number only by a constant factor (measured: 41 vs 85
+  // iterations at 64 x 64); ILUT and AMG by much more.
+  for (const auto& [name, factor] : {std::pair{"ilu0", 1.5}, std::pair{"ilut", 3.0}, std::pair{"amg", 3.0}}) {
     auto pre = makePressurePreconditioner(name, 0);
     EXPECT_EQ(pre->name(), name);
-    EXPECT_LT(3 * iterationsWith(*pre, 64), plain) << name << " vs " << plain << " unpreconditioned";
+    EXPECT_LT(factor * iterationsWith(*pre, 64), plain) << name << " vs " << plain << " unpreconditioned";
   }
 }
 
@@ -66,10 +70,32 @@ TEST(PressurePreconditioner, AmgIterationsStayNearlyFlatUnderRefinement) {
   EXPECT_GE(ilutFine, 2 * ilutCoarse) << ilutCoarse << " -> " << ilutFine; // control: ilut grows ~ with m
 }
 
+TEST(PressurePreconditioner, IluZeroIsTheExactLuWithoutFillAndApproximateWithFill) {
+  const int n = 50; // non-symmetric tridiagonal: its LU factors keep the pattern
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n; ++i) {
+    t.emplace_back(i, i, 3.0 + 0.01 * i);
+    if (i > 0) t.emplace_back(i, i - 1, -1.0 - 0.02 * i);
+    if (i + 1 < n) t.emplace_back(i, i + 1, -0.5);
+  }
+  PpeMatrix T(n, n);
+  T.setFromTriplets(t.begin(), t.end());
+  Eigen::VectorXd x(n);
+  for (int i = 0; i < n; ++i) x[i] = std::sin(0.3 * i) + 0.1 * i;
+  auto ilu = makePressurePreconditioner("ilu0", 0);
+  EXPECT_TRUE(ilu->refreshEveryStep());
+  ilu->compute(T);
+  EXPECT_LT((ilu->apply(T * x) - x).norm(), 1e-12 * x.norm());
+  const PpeMatrix A = poisson2d(12); // control: 2D elimination fills in, so ILU(0) is not exact
+  Eigen::VectorXd y = Eigen::VectorXd::LinSpaced(A.rows(), 0.0, 1.0);
+  ilu->compute(A);
+  EXPECT_GT((ilu->apply(A * y) - y).norm(), 1e-3 * y.norm());
+}
+
 TEST(PressurePreconditioner, AutoChoosesBySizeAndUnknownNamesAreRefused) {
-  EXPECT_EQ(resolvePressurePreconditioner("auto", 11236), "ilut");
+  EXPECT_EQ(resolvePressurePreconditioner("auto", 11236), "ilu0");
   EXPECT_EQ(resolvePressurePreconditioner("auto", 100000), "amg");
   EXPECT_EQ(resolvePressurePreconditioner("ilut", 1000000), "ilut");
-  EXPECT_NE(test::userErrorOf([] { makePressurePreconditioner("ilu0", 10); }).find("valid: auto, ilut, amg"),
+  EXPECT_NE(test::userErrorOf([] { makePressurePreconditioner("ilu1", 10); }).find("valid: auto, ilu0, ilut, amg"),
             std::string::npos);
 }
