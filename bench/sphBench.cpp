@@ -676,6 +676,8 @@ void writeMarkdown(const fs::path& file, const Results& res, const Options& o, d
   if (!md) throw UserError("cannot write " + file.string());
 }
 
+// size: particles times the item's memory relative to a neighbour list (measured peak RSS, 3D at 1e6: the list
+// alone 8.1 kB/particle against the estimate's 9.75; the list plus the largest stencil, the 3D Hessian, ~11.5 kB)
 bool fits(int dim, double size, const char* item) {
   const double need = estimateNeighbourBytes(dim, size), avail = memAvailableBytes();
   if (need < 0.8 * avail) return true;
@@ -706,13 +708,13 @@ int main(int argc, char** argv) {
     if (on("stencils"))
       for (int d : o.dims)
         for (double size : o.sizesFor("stencils"))
-          if (fits(d, size * 2, "stencils")) d == 2 ? benchStencils<2>(o, reg, size, res) : benchStencils<3>(o, reg, size, res);
+          if (fits(d, size * 1.4, "stencils")) d == 2 ? benchStencils<2>(o, reg, size, res) : benchStencils<3>(o, reg, size, res);
     std::map<int, double> streamGBs;
     if (on("stream")) streamGBs = benchStream(o, res);
     if (on("apply"))
       for (int d : o.dims)
         for (double size : o.sizesFor("apply"))
-          if (fits(d, size * 1.5, "apply"))
+          if (fits(d, size * 1.2, "apply"))
             d == 2 ? benchApply<2>(o, reg, size, streamGBs, res) : benchApply<3>(o, reg, size, streamGBs, res);
     if (on("isph"))
       for (int d : o.dims)

@@ -1,18 +1,27 @@
 // "ilu0" pressure preconditioner: incomplete LU with zero fill, ILU(0) (Saad, Iterative Methods for Sparse
-// Linear Systems, 2nd ed., 2003, Algorithm 10.4), on the PPE matrix in the order the solver assembles it (cell
-// order; see sph/solver/PressurePreconditioner.hpp).
+// Linear Systems, 2nd ed., 2003, Algorithm 10.4), in a two-domain order that lets two threads share its
+// factorisation and its triangular solves (see sph/solver/PressurePreconditioner.hpp).
 //
 //   for i = 1..n, for k < i with a_ik != 0:  a_ik /= a_kk;  a_ij -= a_ik a_kj  for j > k with a_ij != 0
 //   L = unit lower part, U = upper part; apply: z = U^-1 L^-1 r
 //
-// The factors keep A's sparsity pattern, so the factorisation costs about one pass over the rows' neighbour
-// pairs (a few ms at 10^4 particles, against about 100 ms for ILUT) and is redone at every step: the
-// preconditioner never goes stale while the particles move. Measured on a dumped Re = 1000 cavity PPE
-// (11,236 rows, 234k entries): 32 BiCGSTAB iterations against ILUT's 14, but 0.26 ms per application against
-// 0.68 ms. A pivot smaller than 1e-12 of its row's original diagonal is replaced by that diagonal (a guard;
-// not seen on the shipped cases).
+// Order. The solver assembles the rows in cell order (row-major cells), so the first and the second half of the
+// rows are two slabs of the domain. The separator S is the set of second-half rows coupled (either way) to a
+// first-half row; the rest of each half (D0, D1) is coupled only to itself and to S. In the order D0, D1, S the
+// rows of D0 and of D1 are factorised and solved independently, one thread each, and only S (a band about one
+// support radius wide, a few per cent of the rows) is serial. The order depends on the matrix only, never on
+// the thread count, so results are the same for any number of threads.
+//
+// The factors keep A's sparsity pattern, so a factorisation costs about one pass over the rows' neighbour pairs
+// (a few ms at 10^4 particles, against about 100 ms for ILUT) and is redone at every step: the preconditioner
+// never goes stale while the particles move. Measured on a dumped Re = 1000 cavity PPE (11,236 rows, 234k
+// entries): 32 BiCGSTAB iterations in natural order and 36 in this order, against ILUT's 14, at 0.26 ms per
+// application against ILUT's 0.68 ms. A pivot smaller than 1e-12 of its row's original diagonal is replaced by
+// that diagonal (a guard; not seen on the shipped cases).
 #include "sph/solver/PressurePreconditioner.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace sph {
@@ -22,19 +31,82 @@ class IluZeroPreconditioner final : public PressurePreconditioner {
 public:
   void compute(const PpeMatrix& A) override {
     n_ = A.rows();
-    row_.assign(A.outerIndexPtr(), A.outerIndexPtr() + n_ + 1);
-    col_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
-    value_.assign(A.valuePtr(), A.valuePtr() + A.nonZeros());
-    diag_.assign(size_t(n_), -1);
+    permute(A);
+    std::array<std::pair<Index, Index>, 2> blocks{{{0, start_[1]}, {start_[1], start_[2]}}};
+    std::vector<int> slot0(size_t(n_), -1), slot1(size_t(n_), -1);
+#pragma omp parallel for schedule(static, 1)
+    for (int k = 0; k < 2; ++k) factorRows(blocks[size_t(k)].first, blocks[size_t(k)].second, k == 0 ? slot0 : slot1);
+    factorRows(start_[2], n_, slot0); // the separator, after both domains
+  }
+
+  Eigen::VectorXd apply(const Eigen::VectorXd& r) const override {
+    Eigen::VectorXd x(n_);
+    for (Index k = 0; k < n_; ++k) x[k] = r[old_[size_t(k)]];
+    if (missingDiagonal_) return r; // not a PPE matrix (every PPE row has its diagonal): identity
+#pragma omp parallel for schedule(static, 1)
+    for (int k = 0; k < 2; ++k) forward(x, start_[size_t(k)], start_[size_t(k) + 1]);
+    forward(x, start_[2], n_);
+    backward(x, start_[2], n_);
+#pragma omp parallel for schedule(static, 1)
+    for (int k = 0; k < 2; ++k) backward(x, start_[size_t(k)], start_[size_t(k) + 1]);
+    Eigen::VectorXd z(n_);
+    for (Index k = 0; k < n_; ++k) z[old_[size_t(k)]] = x[k];
+    return z;
+  }
+  bool refreshEveryStep() const override { return true; }
+  std::string name() const override { return "ilu0"; }
+  Index separatorRows() const { return n_ - start_[2]; }
+
+private:
+  // old_[k]: the original row of row k in the order D0, D1, S; start_ = {0, start of D1, start of S}.
+  void permute(const PpeMatrix& A) {
+    const Index half = n_ / 2;
+    std::vector<char> separator(size_t(n_), 0);
     for (Index i = 0; i < n_; ++i)
-      for (int q = row_[size_t(i)]; q < row_[size_t(i) + 1]; ++q)
-        if (col_[size_t(q)] == i) diag_[size_t(i)] = q;
-    std::vector<int> slot(size_t(n_), -1); // slot[j]: position of a_ij in row i, -1 outside its pattern
-    for (Index i = 0; i < n_; ++i) {
-      const int b = row_[size_t(i)], e = row_[size_t(i) + 1];
-      for (int q = b; q < e; ++q) slot[size_t(col_[size_t(q)])] = q;
-      const double original = diag_[size_t(i)] >= 0 ? value_[size_t(diag_[size_t(i)])] : 1.0;
-      for (int q = b; q < e && col_[size_t(q)] < i; ++q) {
+      for (PpeMatrix::InnerIterator it(A, i); it; ++it) {
+        const Index j = it.col();
+        if (i >= half && j < half) separator[size_t(i)] = 1;
+        if (i < half && j >= half) separator[size_t(j)] = 1;
+      }
+    old_.clear();
+    for (Index i = 0; i < half; ++i) old_.push_back(i);
+    start_[1] = Index(old_.size());
+    for (Index i = half; i < n_; ++i)
+      if (!separator[size_t(i)]) old_.push_back(i);
+    start_[2] = Index(old_.size());
+    for (Index i = half; i < n_; ++i)
+      if (separator[size_t(i)]) old_.push_back(i);
+    std::vector<Index> fresh(static_cast<size_t>(n_));
+    for (Index k = 0; k < n_; ++k) fresh[size_t(old_[size_t(k)])] = k;
+    row_.assign(size_t(n_) + 1, 0);
+    for (Index k = 0; k < n_; ++k) row_[size_t(k) + 1] = row_[size_t(k)] + int(A.outerIndexPtr()[old_[size_t(k)] + 1] - A.outerIndexPtr()[old_[size_t(k)]]);
+    col_.resize(size_t(row_.back()));
+    value_.resize(size_t(row_.back()));
+    diag_.assign(size_t(n_), -1);
+    missingDiagonal_ = false;
+    std::vector<std::pair<int, double>> entries;
+    for (Index k = 0; k < n_; ++k) {
+      entries.clear();
+      for (PpeMatrix::InnerIterator it(A, old_[size_t(k)]); it; ++it) entries.emplace_back(int(fresh[size_t(it.col())]), it.value());
+      std::sort(entries.begin(), entries.end());
+      int q = row_[size_t(k)];
+      for (const auto& [c, v] : entries) {
+        if (c == k) diag_[size_t(k)] = q;
+        col_[size_t(q)] = c;
+        value_[size_t(q++)] = v;
+      }
+      if (diag_[size_t(k)] < 0) missingDiagonal_ = true;
+    }
+  }
+
+  // ILU(0) of rows [b, e), whose earlier couplings are all factorised already. slot: scratch, all -1.
+  void factorRows(Index b, Index e, std::vector<int>& slot) {
+    if (missingDiagonal_) return;
+    for (Index i = b; i < e; ++i) {
+      const int rb = row_[size_t(i)], re = row_[size_t(i) + 1];
+      for (int q = rb; q < re; ++q) slot[size_t(col_[size_t(q)])] = q;
+      const double original = value_[size_t(diag_[size_t(i)])];
+      for (int q = rb; q < re && col_[size_t(q)] < i; ++q) {
         const int k = col_[size_t(q)];
         const double lik = value_[size_t(q)] /= value_[size_t(diag_[size_t(k)])];
         for (int r = diag_[size_t(k)] + 1; r < row_[size_t(k) + 1]; ++r) {
@@ -42,32 +114,29 @@ public:
           if (s >= 0) value_[size_t(s)] -= lik * value_[size_t(r)];
         }
       }
-      for (int q = b; q < e; ++q) slot[size_t(col_[size_t(q)])] = -1;
-      if (diag_[size_t(i)] < 0) { missingDiagonal_ = true; continue; }
+      for (int q = rb; q < re; ++q) slot[size_t(col_[size_t(q)])] = -1;
       double& pivot = value_[size_t(diag_[size_t(i)])];
       if (!(std::abs(pivot) > 1e-12 * std::abs(original))) pivot = original != 0 ? original : 1.0;
     }
   }
-  Eigen::VectorXd apply(const Eigen::VectorXd& r) const override {
-    Eigen::VectorXd x = r;
-    if (missingDiagonal_) return x; // not a PPE matrix (every PPE row has its diagonal): identity
-    for (Index i = 0; i < n_; ++i) { // L y = r, unit diagonal
+  void forward(Eigen::VectorXd& x, Index b, Index e) const { // L y = r, unit diagonal
+    for (Index i = b; i < e; ++i) {
       double s = x[i];
       for (int q = row_[size_t(i)]; q < diag_[size_t(i)]; ++q) s -= value_[size_t(q)] * x[col_[size_t(q)]];
       x[i] = s;
     }
-    for (Index i = n_ - 1; i >= 0; --i) { // U z = y
+  }
+  void backward(Eigen::VectorXd& x, Index b, Index e) const { // U z = y
+    for (Index i = e - 1; i >= b; --i) {
       double s = x[i];
       for (int q = diag_[size_t(i)] + 1; q < row_[size_t(i) + 1]; ++q) s -= value_[size_t(q)] * x[col_[size_t(q)]];
       x[i] = s / value_[size_t(diag_[size_t(i)])];
     }
-    return x;
   }
-  bool refreshEveryStep() const override { return true; }
-  std::string name() const override { return "ilu0"; }
 
-private:
   Index n_ = 0;
+  std::array<Index, 3> start_{};
+  std::vector<Index> old_;
   std::vector<int> row_, col_, diag_;
   std::vector<double> value_;
   bool missingDiagonal_ = false;

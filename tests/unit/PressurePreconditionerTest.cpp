@@ -1,8 +1,8 @@
 // Pressure preconditioners (ilu0, ilut, amg, auto): each makes BiCGSTAB converge on a 2D Poisson matrix (5-point,
 // Dirichlet, positive diagonal as IsphSolver assembles it) in far fewer iterations than no preconditioner,
 // amg's count stays nearly flat under refinement while ilut's grows, ILU(0) is the exact LU where LU has no fill
-// (a non-symmetric tridiagonal matrix) and only approximate where it has (the 2D matrix, the control), and "auto"
-// picks by size.
+// (two decoupled non-symmetric tridiagonal blocks) and only approximate where it has (the 2D matrix, the
+// control), and "auto" picks by size.
 #include "sph/solver/PressurePreconditioner.hpp"
 
 #include "../support/UserErrorOf.hpp"
@@ -71,12 +71,14 @@ TEST(PressurePreconditioner, AmgIterationsStayNearlyFlatUnderRefinement) {
 }
 
 TEST(PressurePreconditioner, IluZeroIsTheExactLuWithoutFillAndApproximateWithFill) {
-  const int n = 50; // non-symmetric tridiagonal: its LU factors keep the pattern
+  // Two decoupled non-symmetric tridiagonal blocks (rows 0..24, 25..49): no separator rows, and the LU factors
+  // keep the pattern, so ILU(0) is the exact LU.
+  const int n = 50;
   std::vector<Eigen::Triplet<double>> t;
   for (int i = 0; i < n; ++i) {
     t.emplace_back(i, i, 3.0 + 0.01 * i);
-    if (i > 0) t.emplace_back(i, i - 1, -1.0 - 0.02 * i);
-    if (i + 1 < n) t.emplace_back(i, i + 1, -0.5);
+    if (i > 0 && i != n / 2) t.emplace_back(i, i - 1, -1.0 - 0.02 * i);
+    if (i + 1 < n && i + 1 != n / 2) t.emplace_back(i, i + 1, -0.5);
   }
   PpeMatrix T(n, n);
   T.setFromTriplets(t.begin(), t.end());

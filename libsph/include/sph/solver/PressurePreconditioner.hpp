@@ -1,9 +1,11 @@
 // PressurePreconditioner: the preconditioner of the pressure Poisson solve, behind one small interface, so that
 // the Krylov solver (BiCGSTAB, IsphSolver step 5) does not depend on which one a case chooses.
 //
-//   ilu0  incomplete LU with zero fill in the solver's (cell) row order (IluZeroPreconditioner.cpp). Its factors
-//         keep A's pattern, so it is set up again at every step (a few ms at 10^4 unknowns) and is never stale.
-//         More iterations than ilut, but each is much cheaper.
+//   ilu0  incomplete LU with zero fill (IluZeroPreconditioner.cpp), rows in the order D0, D1, S: the two halves of
+//         the cell-ordered rows minus S, the band of rows coupling them. D0 and D1 are factorised and solved by
+//         one thread each, S serially after them; the order does not depend on the thread count. Its factors keep
+//         A's pattern, so it is set up again at every step (a few ms at 10^4 unknowns) and is never stale. More
+//         iterations than ilut, but each is much cheaper.
 //   ilut  Eigen::IncompleteLUT (drop tolerance 1e-4, fill factor 3, Eigen's AMD reordering). Fewer iterations
 //         than ilu0, but a factorisation costs ~100 ms at 10^4 unknowns, so it is reused for several steps and
 //         goes stale; slower than ilu0 in every case measured, kept for comparison.
@@ -14,10 +16,11 @@
 //         term outside the matrix), and the coarsest-level direct solve of a singular matrix returns garbage.
 //
 //   auto  ilu0 up to kAutoAmgAbove unknowns, amg above. Measured (December 15, quiet machine, default OpenMP wait
-//         policy; sphBench --only isph --ppe ilut,ilu0,amg, periodic Taylor-Green, one step, 1 / 2 threads):
-//         N = 1e4: ilut 85 / 67 ms, ilu0 62 / 46 ms, amg 65 / 47 ms; N = 4e4: ilut 391 / 301 ms,
-//         ilu0 259 / 202 ms, amg 208 / 157 ms. On the Re = 1000 cavity (11,236 particles, first 0.5 L/U,
-//         2 threads): ilu0 10.2 s (46 iterations per step), amg 12.1 s (12.5), ilut 12.8 s (21).
+//         policy; sphBench --only isph --ppe ilut,ilu0,amg, periodic Taylor-Green, one step, 1 / 2 threads, ilu0
+//         still in natural order): N = 1e4: ilut 85 / 67 ms, ilu0 62 / 46 ms, amg 65 / 47 ms; N = 4e4: ilut
+//         391 / 301 ms, ilu0 259 / 202 ms, amg 208 / 157 ms. On the Re = 1000 cavity (11,236 particles, first
+//         0.5 L/U = 193 steps): two-domain ilu0 13.0 s on 1 thread and 8.0 s on 2 (41.5 iterations per step),
+//         ilut 14.3 s on 2 threads (21.2), amg 12.1 s on 2 threads (12.5).
 
 // Both expect the PPE rows with positive diagonals (IsphSolver assembles -Laplacian in the fluid rows), which
 // is the sign convention algebraic multigrid needs (an M-matrix-like operator); ILUT is invariant to row signs.
