@@ -14,40 +14,58 @@ PointInterpolation<D> buildPointInterpolation(const ParticleCloud<D>& cloud, con
     using K = decltype(tag);
     const KernelEval<K, D> ker(h);
     CellListSearch<D> search(cloud, box, ker.radius());
-    PointInterpolation<D> pi;
-    pi.offset.reserve(points.size() + 1);
-    std::vector<PairCandidate<D>> cand;
+    // One row per point, built in parallel into per-point lists, then concatenated in point order (the same
+    // result for any thread count).
+    struct Row {
+      std::vector<std::pair<int, double>> entries; // (source, weight)
+      bool empty = false, shepard = false;
+    };
+    std::vector<Row> rows(points.size());
     using P = Eigen::Matrix<double, D + 1, 1>;
-    for (const auto& x : points) {
-      cand.clear();
-      search.queryPoint(x, cand);
-      Eigen::Matrix<double, D + 1, D + 1> M = Eigen::Matrix<double, D + 1, D + 1>::Zero();
-      std::vector<std::pair<int, double>> src; // (j, V w)
+#pragma omp parallel
+    {
+      std::vector<PairCandidate<D>> cand;
       std::vector<P> basis;
-      double sum = 0;
-      for (const auto& c : cand) {
-        if (!isSource[size_t(c.j)]) continue;
-        const double vw = cloud.volume[c.j] * ker.W(c.rij.norm());
-        if (vw <= 0) continue;
-        P pk;
-        pk << 1.0, c.rij / h;
-        M.noalias() += vw * pk * pk.transpose();
-        src.emplace_back(c.j, vw);
-        basis.push_back(pk);
-        sum += vw;
-      }
-      if (src.empty()) {
-        ++pi.emptyRows;
-      } else {
+#pragma omp for schedule(static)
+      for (size_t r = 0; r < points.size(); ++r) {
+        Row& row = rows[r];
+        cand.clear();
+        basis.clear();
+        search.queryPoint(points[r], cand);
+        Eigen::Matrix<double, D + 1, D + 1> M = Eigen::Matrix<double, D + 1, D + 1>::Zero();
+        double sum = 0;
+        for (const auto& c : cand) {
+          if (!isSource[size_t(c.j)]) continue;
+          const double vw = cloud.volume[c.j] * ker.W(c.rij.norm());
+          if (vw <= 0) continue;
+          P pk;
+          pk << 1.0, c.rij / h;
+          M.noalias() += vw * pk * pk.transpose();
+          row.entries.emplace_back(c.j, vw);
+          basis.push_back(pk);
+          sum += vw;
+        }
+        if (row.entries.empty()) {
+          row.empty = true;
+          continue;
+        }
         Eigen::PartialPivLU<Eigen::Matrix<double, D + 1, D + 1>> lu(M);
         const bool mls = lu.rcond() > 1e-8;
         P a = P::Zero();
         if (mls) a = lu.solve(P::Unit(0));
-        else ++pi.shepardFallbacks;
-        for (size_t k = 0; k < src.size(); ++k) {
-          pi.source.push_back(src[k].first);
-          pi.weight.push_back(mls ? src[k].second * basis[k].dot(a) : src[k].second / sum);
-        }
+        row.shepard = !mls;
+        for (size_t k = 0; k < row.entries.size(); ++k)
+          row.entries[k].second = mls ? row.entries[k].second * basis[k].dot(a) : row.entries[k].second / sum;
+      }
+    }
+    PointInterpolation<D> pi;
+    pi.offset.reserve(points.size() + 1);
+    for (const Row& row : rows) {
+      pi.emptyRows += row.empty;
+      pi.shepardFallbacks += row.shepard;
+      for (const auto& [j, w] : row.entries) {
+        pi.source.push_back(j);
+        pi.weight.push_back(w);
       }
       pi.offset.push_back(Index(pi.source.size()));
     }
