@@ -16,16 +16,8 @@ import os
 import re
 import sys
 
-
-def ensure_matplotlib():
-    try:
-        import matplotlib  # noqa: F401
-        return True
-    except ImportError:
-        if os.path.exists("/usr/bin/python3") and sys.executable != "/usr/bin/python3" and not os.environ.get("SPH_PLOT_REEXEC"):
-            os.environ["SPH_PLOT_REEXEC"] = "1"
-            os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
-        return False
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plotting_env import ensure_matplotlib  # noqa: E402
 
 
 def sample_lines(case):

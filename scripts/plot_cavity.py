@@ -9,17 +9,8 @@ import csv
 import os
 import sys
 
-
-def ensure_matplotlib():
-    try:
-        import matplotlib  # noqa: F401
-        return True
-    except ImportError:
-        # Debian's python3-matplotlib lives under /usr/bin/python3; re-run there once if we are another python.
-        if os.path.exists("/usr/bin/python3") and sys.executable != "/usr/bin/python3" and not os.environ.get("SPH_PLOT_REEXEC"):
-            os.environ["SPH_PLOT_REEXEC"] = "1"
-            os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
-        return False
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plotting_env import ensure_matplotlib  # noqa: E402
 
 
 def read(path):

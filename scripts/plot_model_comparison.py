@@ -9,6 +9,9 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plotting_env import ensure_matplotlib  # noqa: E402
+
 
 def deviation(pp, name):
     f = os.path.join(pp, name + "_vs_reference.csv")
@@ -48,21 +51,21 @@ def summary(out):
 def main():
     out = sys.argv[1]
     summary(out)
-    try:
-        import matplotlib
-    except ImportError:
-        if os.path.exists("/usr/bin/python3") and sys.executable != "/usr/bin/python3" and not os.environ.get("SPH_PLOT_REEXEC"):
-            os.environ["SPH_PLOT_REEXEC"] = "1"
-            os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
+    if not ensure_matplotlib():
         print("matplotlib not available", file=sys.stderr)
         return 3
+    import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, (au, av) = plt.subplots(1, 2, figsize=(12, 5.5))
     ref_done = False
+    failed = []
     for v in sorted(os.listdir(out)):
         pp = os.path.join(out, v, "postProcessing")
         if not os.path.isdir(pp):
+            continue
+        if not os.path.exists(os.path.join(pp, "u_vertical_centreline_vs_reference.csv")):
+            failed.append(v)  # no final profiles: the run stopped early (see summary.md); its samples are transient
             continue
         samples = os.path.join(pp, "sample")
         times = sorted(os.listdir(samples), key=float) if os.path.isdir(samples) else []
@@ -70,6 +73,7 @@ def main():
             continue
         last = os.path.join(samples, times[-1])
         style = "-" if "shift-true" in v else "--"
+        ref_here = False
         for ax, name, coord in ((au, "u_vertical_centreline", "y"), (av, "v_horizontal_centreline", "x")):
             f = os.path.join(last, name + ".csv")
             if not os.path.exists(f):
@@ -90,10 +94,14 @@ def main():
                     ax.plot(rv, rc, "ko", mfc="none", label="Ghia et al. 1982")
                 else:
                     ax.plot(rc, rv, "ko", mfc="none", label="Ghia et al. 1982")
-        ref_done = True
+                ref_here = True
+        ref_done = ref_done or ref_here
     au.set_xlabel("u"); au.set_ylabel("y"); au.grid(alpha=0.3); au.legend(fontsize=7)
     av.set_xlabel("x"); av.set_ylabel("v"); av.grid(alpha=0.3); av.legend(fontsize=7)
-    fig.suptitle("Laplacian model x shifting (solid: shifting on, dashed: off)")
+    title = "Laplacian model x shifting (solid: shifting on, dashed: off)"
+    if failed:
+        title += "\nnot shown (stopped before the end, see summary.md): " + ", ".join(failed)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "comparison.png"), dpi=110)
     print("wrote", os.path.join(out, "comparison.png"))
