@@ -6,13 +6,14 @@
 #   OUT=my-results REPEAT=5 scripts/bench.sh
 #   scripts/bench.sh --dims 2,3          # extra arguments are passed on to sphBench (later ones win)
 #
-# Default set (2D, 1 and 2 OpenMP threads, best of 3):
+# Default set (2D and 3D, 1 and 2 OpenMP threads, best of 3):
 #   neighbours  1e4, 1e5, 1e6 particles, cellList and kdTree
 #   stencils    1e5 (NORMAL, PART_INVERSE2, FULL_INVERSE2, FULL_INVERSE2_HESSIAN, CORRECTED_GRADIENT)
 #   stream      triad, total array size >= 4 x last-level cache
-#   apply       1e6 (FULL_INVERSE2 Laplacian, bandwidth vs triad)
-#   isph        1e4, 1e5 (one step = mean of 3 steps after a warm-up step)
-# Takes a few minutes on a 2-core machine and about 2 GB of memory plus the STREAM arrays.
+#   apply       1e6 (FULL_INVERSE2 Laplacian, bandwidth vs triad; 3D needs ~12 GB and is skipped without it)
+#   isph        1e4, 1e5 (one step = mean of 3 steps after a warm-up step; ilu0, ilut, amg)
+# Takes about 10 minutes on a 2-core machine. DIMS=2 restricts it to 2D (a few minutes, ~2 GB plus the STREAM
+# arrays). For 2D isph at 1e6: scripts/bench.sh --only isph --sizes-isph 1e6 --ppe ilu0,amg --isph-steps 2
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -20,6 +21,7 @@ BUILD_DIR=${BUILD_DIR:-build}
 OUT=${OUT:-bench-results}
 REPEAT=${REPEAT:-3}
 THREADS=${THREADS:-1,2}
+DIMS=${DIMS:-2,3}
 bin="$BUILD_DIR/bin/sphBench"
 
 if [[ ! -x "$bin" ]]; then
@@ -28,7 +30,7 @@ if [[ ! -x "$bin" ]]; then
 fi
 
 mkdir -p "$OUT"
-cmd=("$bin" --dims 2 --threads "$THREADS" --repeat "$REPEAT" --out "$OUT"
+cmd=("$bin" --dims "$DIMS" --threads "$THREADS" --repeat "$REPEAT" --out "$OUT"
      --only neighbours,stencils,stream,apply,isph
      --sizes-neighbours 1e4,1e5,1e6 --sizes-stencils 1e5 --sizes-apply 1e6 --sizes-isph 1e4,1e5 "$@")
 echo "${cmd[*]}" | tee "$OUT/bench.log"
