@@ -1,9 +1,9 @@
 // ISPH projection step (see sph/solver/IsphSolver.hpp for the method).
 #include "sph/solver/IsphSolver.hpp"
 #include "sph/operators/PointInterpolation.hpp"
+#include "sph/solver/Bicgstab.hpp"
 #include "sph/solver/PressurePreconditioner.hpp"
 
-#include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -14,17 +14,31 @@ namespace sph {
 
 namespace {
 using clk = std::chrono::steady_clock;
-// A + c s w^T applied matrix-free (the PPE with its zero-mean constraint; see step 5).
+// A + c s w^T applied matrix-free (the PPE with its zero-mean constraint; see step 5). Rows in parallel, each
+// summed in column order, and w.x in fixed blocks: the same bits for any thread count.
 struct ConstrainedOperator {
   const PpeMatrix& A;
   const Eigen::VectorXd& w;
   const Eigen::VectorXd& s;
   double c;
   Eigen::Index rows() const { return A.rows(); }
-  Eigen::Index cols() const { return A.cols(); }
+  void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+    const Index n = A.rows();
+    y.resize(n);
+    const double cwx = c * bicgstab_detail::dot(w, x);
+    const int* outer = A.outerIndexPtr();
+    const int* inner = A.innerIndexPtr();
+    const double* value = A.valuePtr();
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      double sum = 0;
+      for (int q = outer[i]; q < outer[i + 1]; ++q) sum += value[q] * x[inner[q]];
+      y[i] = sum + cwx * s[i];
+    }
+  }
   Eigen::VectorXd operator*(const Eigen::VectorXd& x) const {
-    Eigen::VectorXd y = A * x;
-    y += (c * w.dot(x)) * s;
+    Eigen::VectorXd y;
+    apply(x, y);
     return y;
   }
 };
@@ -332,7 +346,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   const Eigen::VectorXd& b = sys.b;
   const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.fluidDiagonal};
   info.timings.ppeAssembly = since(t);
-  // BiCGSTAB (Eigen's implementation) with a preconditioner (ilu0, ilut or amg, PressurePreconditioner.hpp) that is
+  // BiCGSTAB (sph/solver/Bicgstab.hpp) with a preconditioner (ilu0, ilut or amg, PressurePreconditioner.hpp) that is
   // reused for several steps (ilut, amg): the particles move by a fraction of dx per step, so an earlier step's
   // preconditioner stays a good one. It is refreshed every ppePreconditionerInterval steps, or when the
   // iteration count doubles; one that is cheap to set up (ilu0) is set up at every step.
@@ -350,10 +364,8 @@ template <int D> StepInfo IsphSolver<D>::step() {
     info.ppeResidual = bNorm;
   } else if (bNorm > 0) {
     auto solveOnce = [&](Eigen::VectorXd& x) {
-      Eigen::Index iters = s_.ppeMaxIterations;
-      double tol = s_.ppeTolerance;
-      const bool ok = Eigen::internal::bicgstab(Ac, b, x, *im.preconditioner, iters, tol);
-      return std::make_pair(ok && tol <= s_.ppeTolerance, int(iters));
+      const BicgstabResult r = bicgstab(Ac, b, x, *im.preconditioner, s_.ppeMaxIterations, s_.ppeTolerance);
+      return std::make_pair(r.converged, r.iterations);
     };
     bool fresh = false;
     const bool scheduled = im.preconditionerAge >= s_.ppePreconditionerInterval;
