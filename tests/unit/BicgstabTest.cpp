@@ -4,6 +4,8 @@
 #include "sph/solver/Bicgstab.hpp"
 #include "sph/solver/PressurePreconditioner.hpp"
 
+#include "../support/GridMatrix.hpp"
+
 #include <Eigen/IterativeLinearSolvers>
 #include <cstring>
 #include <gtest/gtest.h>
@@ -14,21 +16,7 @@ using namespace sph;
 namespace {
 
 // Convection-diffusion on an m x m grid (5-point, upwinded convection): non-symmetric, positive diagonal.
-PpeMatrix convectionDiffusion(int m) {
-  std::vector<Eigen::Triplet<double>> t;
-  auto id = [m](int i, int j) { return i * m + j; };
-  for (int i = 0; i < m; ++i)
-    for (int j = 0; j < m; ++j) {
-      t.emplace_back(id(i, j), id(i, j), 4.5);
-      if (i > 0) t.emplace_back(id(i, j), id(i - 1, j), -1.5);
-      if (i + 1 < m) t.emplace_back(id(i, j), id(i + 1, j), -1.0);
-      if (j > 0) t.emplace_back(id(i, j), id(i, j - 1), -1.0);
-      if (j + 1 < m) t.emplace_back(id(i, j), id(i, j + 1), -0.8);
-    }
-  PpeMatrix A(m * m, m * m);
-  A.setFromTriplets(t.begin(), t.end());
-  return A;
-}
+PpeMatrix convectionDiffusion(int m) { return test::gridMatrix(m, {4.5, -1.5, -1.0, -1.0, -0.8}); }
 
 struct MatrixOperator {
   const PpeMatrix& A;
@@ -42,49 +30,52 @@ Eigen::VectorXd rightHandSide(Index n) {
   return b;
 }
 
+// The system A x = b of an m x m convection-diffusion grid, with an ilu0 preconditioner computed on A.
+struct Problem {
+  explicit Problem(int m) : A(convectionDiffusion(m)), b(rightHandSide(A.rows())), pre(makePressurePreconditioner("ilu0", 0)) {
+    pre->compute(A);
+  }
+  BicgstabResult solve(Eigen::VectorXd& x, int maxIterations, double tolerance) const {
+    x = Eigen::VectorXd::Zero(A.rows());
+    return bicgstab(MatrixOperator{A}, b, x, *pre, maxIterations, tolerance);
+  }
+  PpeMatrix A;
+  Eigen::VectorXd b;
+  std::unique_ptr<PressurePreconditioner> pre;
+};
+
 } // namespace
 
 TEST(Bicgstab, ConvergesToItsToleranceLikeEigens) {
-  const PpeMatrix A = convectionDiffusion(60);
-  const Eigen::VectorXd b = rightHandSide(A.rows());
-  auto pre = makePressurePreconditioner("ilu0", 0);
-  pre->compute(A);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
-  const BicgstabResult r = bicgstab(MatrixOperator{A}, b, x, *pre, 500, 1e-8);
+  const Problem P(60);
+  Eigen::VectorXd x;
+  const BicgstabResult r = P.solve(x, 500, 1e-8);
   EXPECT_TRUE(r.converged);
   EXPECT_LE(r.relativeResidual, 1e-8);
-  EXPECT_LT((A * x - b).norm() / b.norm(), 1e-7); // the true residual, not only the recursive one
-  Eigen::VectorXd xe = Eigen::VectorXd::Zero(A.rows());
+  EXPECT_LT((P.A * x - P.b).norm() / P.b.norm(), 1e-7); // the true residual, not only the recursive one
+  Eigen::VectorXd xe = Eigen::VectorXd::Zero(P.A.rows());
   Eigen::Index iters = 500;
   double tol = 1e-8;
-  Eigen::internal::bicgstab(A, b, xe, *pre, iters, tol);
+  Eigen::internal::bicgstab(P.A, P.b, xe, *P.pre, iters, tol);
   EXPECT_NEAR(r.iterations, int(iters), 1) << "Eigen's BiCGSTAB took " << iters;
 }
 
 TEST(Bicgstab, SameBitsOnOneAndTwoThreads) {
-  const PpeMatrix A = convectionDiffusion(70); // 4900 unknowns: more than one summation block
-  const Eigen::VectorXd b = rightHandSide(A.rows());
-  auto pre = makePressurePreconditioner("ilu0", 0);
-  pre->compute(A);
+  const Problem P(70); // 4900 unknowns: more than one summation block
   const int before = omp_get_max_threads();
-  std::vector<Eigen::VectorXd> solutions;
+  std::vector<Eigen::VectorXd> solutions(2);
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
-    bicgstab(MatrixOperator{A}, b, x, *pre, 500, 1e-10);
-    solutions.push_back(x);
+    P.solve(solutions[size_t(threads - 1)], 500, 1e-10);
   }
   omp_set_num_threads(before);
-  EXPECT_EQ(0, std::memcmp(solutions[0].data(), solutions[1].data(), sizeof(double) * size_t(A.rows())));
+  EXPECT_EQ(0, std::memcmp(solutions[0].data(), solutions[1].data(), sizeof(double) * size_t(P.A.rows())));
 }
 
 TEST(Bicgstab, ReportsNonConvergenceAtTheIterationLimit) {
-  const PpeMatrix A = convectionDiffusion(60);
-  const Eigen::VectorXd b = rightHandSide(A.rows());
-  auto pre = makePressurePreconditioner("ilu0", 0);
-  pre->compute(A);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
-  const BicgstabResult r = bicgstab(MatrixOperator{A}, b, x, *pre, 2, 1e-12);
+  const Problem P(60);
+  Eigen::VectorXd x;
+  const BicgstabResult r = P.solve(x, 2, 1e-12);
   EXPECT_FALSE(r.converged);
   EXPECT_EQ(r.iterations, 2);
   EXPECT_GT(r.relativeResidual, 1e-12);

@@ -5,6 +5,7 @@
 // control), and "auto" picks by size.
 #include "sph/solver/PressurePreconditioner.hpp"
 
+#include "../support/GridMatrix.hpp"
 #include "../support/UserErrorOf.hpp"
 
 #include <Eigen/IterativeLinearSolvers>
@@ -14,21 +15,7 @@ using namespace sph;
 
 namespace {
 
-PpeMatrix poisson2d(int m) {
-  std::vector<Eigen::Triplet<double>> t;
-  auto id = [m](int i, int j) { return i * m + j; };
-  for (int i = 0; i < m; ++i)
-    for (int j = 0; j < m; ++j) {
-      t.emplace_back(id(i, j), id(i, j), 4.0);
-      if (i > 0) t.emplace_back(id(i, j), id(i - 1, j), -1.0);
-      if (i + 1 < m) t.emplace_back(id(i, j), id(i + 1, j), -1.0);
-      if (j > 0) t.emplace_back(id(i, j), id(i, j - 1), -1.0);
-      if (j + 1 < m) t.emplace_back(id(i, j), id(i, j + 1), -1.0);
-    }
-  PpeMatrix A(m * m, m * m);
-  A.setFromTriplets(t.begin(), t.end());
-  return A;
-}
+PpeMatrix poisson2d(int m) { return test::gridMatrix(m); }
 
 struct Identity final : PressurePreconditioner {
   void compute(const PpeMatrix&) override {}
