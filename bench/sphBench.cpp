@@ -12,6 +12,7 @@
 //   isph        IsphSolver<D>::step() on a periodic Taylor-Green box (3D: the same field, w = 0) (mean over --isph-steps after one warm-up)
 // Writes <out>/bench.csv and <out>/bench.md.
 #include "sph/core/Lattice.hpp"
+#include "sph/io/YamlSchema.hpp"
 #include "sph/neighbours/NeighbourList.hpp"
 #include "sph/operators/Operator.hpp"
 #include "sph/plugin/PluginLoader.hpp"
@@ -140,7 +141,7 @@ Options parseOptions(int argc, char** argv) {
       for (const auto& pc : splitList(v)) {
         const auto& names = pressurePreconditionerNames();
         if (std::find(names.begin(), names.end(), pc) == names.end())
-          throw UserError("--ppe: unknown preconditioner '" + pc + "'", "valid: ilu0, ilut, amg");
+          throw UserError("--ppe: unknown preconditioner '" + pc + "'", "valid: " + yaml::joinNames(names));
         o.preconditioners.push_back(pc);
       }
     }
@@ -665,7 +666,7 @@ void writeMarkdown(const fs::path& file, const Results& res, const Options& o, d
   if (has("isph")) {
     md << "## isph — IsphSolver<D>::step(), periodic Taylor-Green box (3D: the same field, w = 0), ν = 0.01, shifting on\n\n"
           "Per-step breakdown (StepTimings, ms, mean over the timed steps); the warm-up step also factorises "
-          "the ILUT preconditioner (refreshed every 10 steps), the timed steps reuse it. `peak RSS Δ B/p` is the "
+          "the preconditioner (ilut and amg are refreshed every 10 steps and reused by the timed steps; ilu0 is set up at every step). `peak RSS Δ B/p` is the "
           "measured growth of the resident-set high-water mark over solver construction and all steps.\n\n";
     table(md, res, "isph", "case",
           {{"neighbours_ms", "neighbours"}, {"stencils_ms", "stencils"}, {"ppeAssembly_ms", "PPE assembly"},

@@ -9,8 +9,8 @@
 #   END_TIME   default: the case's endTime
 #   VARIANTS   environment: which MODEL:SHIFT variants to run (default all six, shifting-on first), e.g.
 #              VARIANTS="FULL_INVERSE2:true"; a second call with the same OUT_DIR adds to the same summary
-#   JOBS=2     environment: runs at a time (default 1). On 2 cores, JOBS=2 THREADS=1 doubles the throughput of
-#              the ILUT-bound cavity runs (a 2-thread step is only ~1.2x faster than a 1-thread one).
+#   JOBS=2     environment: runs at a time (default 1). On 2 cores, JOBS=2 THREADS=1 gives more throughput than
+#              one 2-thread run at a time (a 2-thread cavity step is ~1.6x faster than a 1-thread one, not 2x).
 # Each variant's deviation from Ghia (RMS and max / U on both centrelines) and wall time come from its own run;
 # the shifting-on variants start first (without shifting the cavity runs blow up within a few L/U).
 set -euo pipefail

@@ -32,17 +32,16 @@ public:
   void compute(const PpeMatrix& A) override {
     n_ = A.rows();
     permute(A);
-    std::array<std::pair<Index, Index>, 2> blocks{{{0, start_[1]}, {start_[1], start_[2]}}};
-    std::vector<int> slot0(size_t(n_), -1), slot1(size_t(n_), -1);
+    std::array<std::vector<int>, 2> slot{std::vector<int>(size_t(n_), -1), std::vector<int>(size_t(n_), -1)};
 #pragma omp parallel for schedule(static, 1)
-    for (int k = 0; k < 2; ++k) factorRows(blocks[size_t(k)].first, blocks[size_t(k)].second, k == 0 ? slot0 : slot1);
-    factorRows(start_[2], n_, slot0); // the separator, after both domains
+    for (int k = 0; k < 2; ++k) factorRows(start_[size_t(k)], start_[size_t(k) + 1], slot[size_t(k)]);
+    factorRows(start_[2], n_, slot[0]); // the separator, after both domains
   }
 
   Eigen::VectorXd apply(const Eigen::VectorXd& r) const override {
+    if (missingDiagonal_) return r; // not a PPE matrix (every PPE row has its diagonal): identity
     Eigen::VectorXd x(n_);
     for (Index k = 0; k < n_; ++k) x[k] = r[old_[size_t(k)]];
-    if (missingDiagonal_) return r; // not a PPE matrix (every PPE row has its diagonal): identity
 #pragma omp parallel for schedule(static, 1)
     for (int k = 0; k < 2; ++k) forward(x, start_[size_t(k)], start_[size_t(k) + 1]);
     forward(x, start_[2], n_);
@@ -55,7 +54,6 @@ public:
   }
   bool refreshEveryStep() const override { return true; }
   std::string name() const override { return "ilu0"; }
-  Index separatorRows() const { return n_ - start_[2]; }
 
 private:
   // old_[k]: the original row of row k in the order D0, D1, S; start_ = {0, start of D1, start of S}.

@@ -2,6 +2,7 @@
 #include "sph/solver/PressurePreconditioner.hpp"
 
 #include "sph/core/Error.hpp"
+#include "sph/io/YamlSchema.hpp"
 
 namespace sph {
 
@@ -20,7 +21,7 @@ std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::st
   if (resolved == "ilut") return makeIlutPreconditioner();
   if (resolved == "ilu0") return makeIluZeroPreconditioner();
   if (resolved == "amg") return makeBoomerAmgPreconditioner();
-  throw UserError("unknown pressure preconditioner '" + name + "'", "valid: auto, ilu0, ilut, amg");
+  throw UserError("unknown pressure preconditioner '" + name + "'", "valid: " + yaml::joinNames(pressurePreconditionerNames()));
 }
 
 } // namespace sph

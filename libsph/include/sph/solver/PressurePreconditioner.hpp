@@ -54,7 +54,7 @@ public:
 // Names accepted by makePressurePreconditioner, for the schema's "valid: ..." list.
 const std::vector<std::string>& pressurePreconditionerNames();
 inline constexpr Index kAutoAmgAbove = 20000;
-std::string resolvePressurePreconditioner(const std::string& name, Index unknowns); // "auto" -> ilut or amg
+std::string resolvePressurePreconditioner(const std::string& name, Index unknowns); // "auto" -> ilu0 or amg
 std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::string& name, Index unknowns);
 std::unique_ptr<PressurePreconditioner> makeIlutPreconditioner();
 std::unique_ptr<PressurePreconditioner> makeIluZeroPreconditioner();
