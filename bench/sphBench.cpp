@@ -214,7 +214,7 @@ double memAvailableBytes() {
 
 template <int D> double neighbourListBytes(const NeighbourList<D>& nl) {
   const double p = double(nl.pairCount());
-  return double(nl.offset.size()) * sizeof(Index) + p * (sizeof(int) + sizeof(double) * (2.0 * D + 2.0));
+  return double(nl.offset.size()) * sizeof(Index) + p * (sizeof(int) + sizeof(double) * (D + 2.0));
 }
 
 // Rough upper estimate of the memory an item at N particles needs (neighbour list + build buffers), so that a
@@ -625,8 +625,8 @@ void writeMarkdown(const fs::path& file, const Results& res, const Options& o, d
   };
   if (has("neighbours")) {
     md << "## neighbours — buildNeighbourList (±0.2 dx disorder, h = 1.3 dx, Wendland C2)\n\n"
-          "Memory: `list B/p` is computed from the list's arrays (offset 8 B/row; neighbour 4, rij 8D, r 8, w 8, "
-          "gradW 8D B/pair); `peak RSS Δ B/p` is the measured growth of the resident-set high-water mark during the "
+          "Memory: `list B/p` is computed from the list's arrays (offset 8 B/row; neighbour 4, rij 8D, w 8, "
+          "grad-w factor 8 B/pair; |r| and grad w are derived from rij); `peak RSS Δ B/p` is the measured growth of the resident-set high-water mark during the "
           "build (includes the search structure and the per-thread candidate buffers).\n\n";
     table(md, res, "neighbours", "backend",
           {{"mean_neighbours", "mean neighbours"},

@@ -44,7 +44,7 @@ public:
     if (!s.gather(i, cloud, nl)) rep.illConditioned = true; // singular moment matrix: L is a pseudo-inverse
     Eigen::VectorXd F = s.Wsymmetric;
     if (exponent_ != 0)
-      for (sph::Index k = 0; k < s.n; ++k) F[k] *= std::pow(nl.r[nl.begin(i) + k], -exponent_);
+      for (sph::Index k = 0; k < s.n; ++k) F[k] *= std::pow(nl.r(nl.begin(i) + k), -exponent_);
     double moment = 0; // sum_j F_j P_j
     for (sph::Index k = 0; k < s.n; ++k) moment += F[k] * s.p.col(k).template head<D>().sum();
     if (!std::isfinite(moment) || !(std::abs(moment) > 1e-300)) {

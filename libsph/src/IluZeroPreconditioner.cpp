@@ -132,6 +132,12 @@ private:
     }
   }
 
+  void release() override {
+    std::vector<Index>().swap(old_);
+    for (auto* v : {&row_, &col_, &diag_}) std::vector<int>().swap(*v);
+    std::vector<double>().swap(value_);
+  }
+
   Index n_ = 0;
   std::array<Index, 3> start_{};
   std::vector<Index> old_;

@@ -58,7 +58,10 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
   PpeSystem sys;
   std::vector<Index> wallSlot(size_t(n), -1);
   for (size_t k = 0; k < walls.size(); ++k) wallSlot[size_t(walls[k])] = Index(k);
-  std::vector<int> outer(size_t(n) + 1, 0);
+  // Filled in place in the matrix's own CSR arrays (no second copy at the peak of the step).
+  sys.A.resize(n, n);
+  int* outer = sys.A.outerIndexPtr();
+  outer[0] = 0;
   for (Index i = 0; i < n; ++i) {
     const Index k = wallSlot[size_t(i)];
     const Index len = fluid[size_t(i)] ? lap.end(i) - lap.begin(i) + 1
@@ -66,8 +69,9 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
                                         : 1;
     outer[size_t(i) + 1] = outer[size_t(i)] + int(len);
   }
-  std::vector<int> inner(size_t(outer.back()));
-  std::vector<double> value(size_t(outer.back()));
+  sys.A.resizeNonZeros(outer[n]);
+  int* inner = sys.A.innerIndexPtr();
+  double* value = sys.A.valuePtr();
   Eigen::VectorXd diag = Eigen::VectorXd::Zero(n);
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
@@ -120,7 +124,6 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
     const Index k = wallSlot[size_t(i)];
     sys.b[i] = k >= 0 ? fluidDiag * wallRhs(size_t(k)) : 0.0;
   }
-  sys.A = Eigen::Map<const PpeMatrix>(n, n, outer.back(), outer.data(), inner.data(), value.data());
   return sys;
 }
 
@@ -227,6 +230,26 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
 
 template <int D> IsphSolver<D>::~IsphSolver() = default;
 
+// grad C_i = sum_j V_j [1 + R (w_ij / W(dx))^n] grad w_ij (fluid rows; step 7 of the header).
+template <int D>
+Eigen::Matrix<double, D, Eigen::Dynamic> IsphSolver<D>::concentrationGradient(const NeighbourList<D>& nl) const {
+  const Index n = nl.size();
+  const double Wdx = withKernel(s_.kernel, [&](auto tag) { return KernelEval<decltype(tag), D>(nl.h).W(s_.dx); });
+  Eigen::Matrix<double, D, Eigen::Dynamic> g = Eigen::Matrix<double, D, Eigen::Dynamic>::Zero(D, n);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    if (!impl_->fluid[size_t(i)]) continue;
+    Vec<D> gC = Vec<D>::Zero();
+    for (Index q = nl.begin(i); q < nl.end(i); ++q) {
+      const double ratio = nl.w[q] / Wdx;
+      const double rn = s_.shiftN == 4.0 ? (ratio * ratio) * (ratio * ratio) : std::pow(ratio, s_.shiftN);
+      gC += cloud_.volume[nl.neighbour[size_t(q)]] * (1.0 + s_.shiftR * rn) * nl.gradW(q);
+    }
+    g.col(i) = gC;
+  }
+  return g;
+}
+
 template <int D> std::vector<std::string> IsphSolver<D>::activeModules() const {
   std::vector<std::string> m;
   if (s_.reorderParticles) m.push_back("cellOrder");
@@ -282,7 +305,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   const auto& wallVelocity = im.wallVelocity;
 
   // 1. neighbours and stencils
-  const auto nl = buildNeighbourList<D>(X, s_.domain, {s_.kernel, h, s_.backend});
+  auto nl = buildNeighbourList<D>(X, s_.domain, {s_.kernel, h, s_.backend});
   info.neighbourCount.resize(size_t(n));
   for (Index i = 0; i < n; ++i) info.neighbourCount[size_t(im.order[size_t(i)])] = int(nl.count(i));
   info.timings.neighbours = since(t);
@@ -292,6 +315,12 @@ template <int D> StepInfo IsphSolver<D>::step() {
   const Stencil grad = impl_->gradient->build(X, nl);
   info.illConditionedRows = lapP.stats.illConditioned;
   info.timings.stencils = since(t);
+  // The shifting's concentration gradient (step 7) needs the pair geometry too; with it taken now, the list keeps
+  // only the CSR pattern the stencils refer to, which lowers the step's peak memory (the PPE's) by ~0.7 kB per
+  // particle in 2D.
+  const auto gradC = s_.shifting ? concentrationGradient(nl) : Eigen::Matrix<double, D, Eigen::Dynamic>();
+  nl.releasePairGeometry();
+  info.timings.shifting = since(t);
 
   // 2. wall mirror ties
   std::vector<Vec<D>> mirror(walls.size());
@@ -384,6 +413,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
       iters += r.second;
       fresh = true;
     }
+    if (im.preconditioner->refreshEveryStep()) im.preconditioner->release();
     if (fresh) im.preconditionerIterations = iters;
     ++im.preconditionerAge;
     info.ppeIterations = iters;
@@ -418,9 +448,6 @@ template <int D> StepInfo IsphSolver<D>::step() {
   if (s_.shifting) {
     auto& shift = X.vector("shift");
     shift.setZero(n, D);
-    const double Wdx = [&] {
-      return withKernel(s_.kernel, [&](auto tag) { return KernelEval<decltype(tag), D>(h).W(s_.dx); });
-    }();
     std::vector<Eigen::VectorXd> gu(size_t(D * D));
     for (int a = 0; a < D; ++a)
       for (int c = 0; c < D; ++c) gu[size_t(a * D + c)] = grad.apply(c, u.col(a)); // d u_a / d x_c
@@ -429,13 +456,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       if (!fluid[size_t(i)]) continue;
-      Vec<D> gC = Vec<D>::Zero();
-      for (Index q = nl.begin(i); q < nl.end(i); ++q) {
-        const double ratio = nl.w[q] / Wdx;
-        const double rn = s_.shiftN == 4.0 ? (ratio * ratio) * (ratio * ratio) : std::pow(ratio, s_.shiftN);
-        gC += X.volume[nl.neighbour[size_t(q)]] * (1.0 + s_.shiftR * rn) * nl.gradW.col(q);
-      }
-      Vec<D> dr = -s_.shiftA * h * u.row(i).norm() * dt * gC;
+      Vec<D> dr = -s_.shiftA * h * u.row(i).norm() * dt * gradC.col(i);
       const double lim = s_.maxShift * s_.dx, len = dr.norm();
       if (len > lim) dr *= lim / len;
       shift.row(i) = dr.transpose();
@@ -448,7 +469,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
       for (int c = 0; c < D; ++c) p[i] += dr[c] * gp[size_t(c)][i];
       X.position.row(i) += dr.transpose();
     }
-    info.timings.shifting = since(t);
+    info.timings.shifting += since(t);
   }
   // Keep fluid particles in the box: wrap periodic directions; a particle that crossed a wall face (the mirror
   // ties give no repulsion, so this can happen near the lid corners) is reflected back inside, its normal

@@ -1,8 +1,10 @@
 // Neighbour-list construction: search (either backend) then kernel evaluation, templated on the kernel.
 //
 // Particles are split into contiguous chunks, one per thread; each thread searches its chunk into a local
-// buffer, then rows are copied into the CSR arrays. Rows are sorted by j, so the list (and everything built
-// on it) is identical for any thread count and either backend.
+// buffer of neighbour indices (4 bytes per pair, not the 24 of a candidate: the buffers were the peak of an ISPH
+// step), then rows are written into the CSR arrays with r_ij recomputed as the minimum image, which is how both
+// backends compute it. Rows are sorted by j, so the list (and everything built on it) is identical for any
+// thread count and either backend.
 #include "sph/neighbours/NeighbourList.hpp"
 #include "sph/neighbours/CellListSearch.hpp"
 #include "sph/neighbours/KdTreeSearch.hpp"
@@ -15,7 +17,7 @@ namespace sph {
 namespace {
 
 template <int D, class Search, class K>
-NeighbourList<D> build(const ParticleCloud<D>& cloud, const Search& search, const NeighbourSettings& s) {
+NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const Search& search, const NeighbourSettings& s) {
   const KernelEval<K, D> ker(s.h);
   const Index n = cloud.size();
   NeighbourList<D> nl;
@@ -26,7 +28,7 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Search& search, cons
   nl.offset.assign(size_t(n) + 1, 0);
 
   const int nt = std::max(1, omp_get_max_threads());
-  std::vector<std::vector<PairCandidate<D>>> local(static_cast<size_t>(nt));
+  std::vector<std::vector<int>> local(static_cast<size_t>(nt));
   std::vector<Index> chunkBegin(static_cast<size_t>(nt) + 1);
   for (int t = 0; t <= nt; ++t) chunkBegin[size_t(t)] = n * t / nt;
 
@@ -40,31 +42,33 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Search& search, cons
       search.query(i, row);
       std::sort(row.begin(), row.end(), [](const auto& a, const auto& b) { return a.j < b.j; });
       nl.offset[size_t(i) + 1] = Index(row.size());
-      buf.insert(buf.end(), row.begin(), row.end());
+      for (const auto& c : row) buf.push_back(c.j);
     }
   }
   for (Index i = 0; i < n; ++i) nl.offset[size_t(i) + 1] += nl.offset[size_t(i)];
   const Index np = nl.offset.back();
   nl.neighbour.resize(size_t(np));
   nl.rij.resize(D, np);
-  nl.r.resize(np);
   nl.w.resize(np);
-  nl.gradW.resize(D, np);
+  nl.gradWFactor.resize(np);
 
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
-    const auto& buf = local[size_t(t)];
-    Index p = nl.offset[size_t(chunkBegin[size_t(t)])];
-    for (const auto& c : buf) {
-      const double r = c.rij.norm();
-      nl.neighbour[size_t(p)] = c.j;
-      nl.rij.col(p) = c.rij;
-      nl.r[p] = r;
-      nl.w[p] = ker.W(r);
-      nl.gradW.col(p) = r > 0 ? Vec<D>(-ker.dWdr(r) / r * c.rij) : Vec<D>::Zero();
-      ++p;
+    const int* js = local[size_t(t)].data() - nl.offset[size_t(chunkBegin[size_t(t)])]; // indexed by pair
+    for (Index i = chunkBegin[size_t(t)]; i < chunkBegin[size_t(t) + 1]; ++i) {
+      const Vec<D> xi = cloud.x(i);
+      for (Index p = nl.offset[size_t(i)]; p < nl.offset[size_t(i) + 1]; ++p) {
+        const int j = js[p];
+        const Vec<D> rij = minimumImage<D>(xi, cloud.x(j), box);
+        const double r = rij.norm();
+        nl.neighbour[size_t(p)] = j;
+        nl.rij.col(p) = rij;
+        nl.w[p] = ker.W(r);
+        nl.gradWFactor[p] = r > 0 ? -ker.dWdr(r) / r : 0.0;
+      }
     }
+    std::vector<int>().swap(local[size_t(t)]);
   }
   return nl;
 }
@@ -83,10 +87,10 @@ NeighbourList<D> buildNeighbourList(const ParticleCloud<D>& cloud, const Box<D>&
     using K = decltype(kernelTag);
     if (s.backend == NeighbourBackend::KdTree) {
       KdTreeSearch<D> search(cloud, box, radius);
-      return build<D, KdTreeSearch<D>, K>(cloud, search, s);
+      return build<D, KdTreeSearch<D>, K>(cloud, box, search, s);
     }
     CellListSearch<D> search(cloud, box, radius);
-    return build<D, CellListSearch<D>, K>(cloud, search, s);
+    return build<D, CellListSearch<D>, K>(cloud, box, search, s);
   });
 }
 

@@ -34,14 +34,14 @@ template <int D> bool TaylorSystem<D>::gather(Index i, const ParticleCloud<D>& c
   r = nl.rij.middleCols(b, n);
   for (Index k = 0; k < n; ++k) V[k] = cloud.volume[nl.neighbour[size_t(b + k)]];
   const bool ok = correctionMatrix<D>(i, cloud, nl, L, momentRcond);
-  for (Index k = 0; k < n; ++k) gt.col(k).noalias() = L * nl.gradW.col(b + k);
+  for (Index k = 0; k < n; ++k) gt.col(k).noalias() = L * nl.gradW(b + k);
   c.setZero();
   for (Index k = 0; k < n; ++k) {
     monomials<D>(r.col(k), q.col(k));
     c.noalias() += V[k] * gt.col(k) * q.col(k).transpose();
-    const double r2 = nl.r[b + k] * nl.r[b + k], r4 = r2 * r2;
+    const double r2 = nl.r(b + k) * nl.r(b + k), r4 = r2 * r2;
     Wseed[k] = V[k] * r.col(k).dot(gt.col(k)) / r4;
-    Wsymmetric[k] = V[k] * r.col(k).dot(nl.gradW.col(b + k)) / r2;
+    Wsymmetric[k] = V[k] * r.col(k).dot(nl.gradW(b + k)) / r2;
   }
   for (Index k = 0; k < n; ++k) p.col(k).noalias() = q.col(k) - c.transpose() * r.col(k);
   return ok;
@@ -51,7 +51,7 @@ template <int D>
 bool correctionMatrix(Index i, const ParticleCloud<D>& cloud, const NeighbourList<D>& nl, Mat<D>& L, double& rcond) {
   Mat<D> moment = Mat<D>::Zero();
   for (Index p = nl.begin(i); p < nl.end(i); ++p)
-    moment.noalias() += cloud.volume[nl.neighbour[size_t(p)]] * nl.gradW.col(p) * nl.rij.col(p).transpose();
+    moment.noalias() += cloud.volume[nl.neighbour[size_t(p)]] * nl.gradW(p) * nl.rij.col(p).transpose();
   Eigen::PartialPivLU<Mat<D>> lu(moment);
   rcond = nl.count(i) > 0 ? lu.rcond() : 0.0;
   if (rcond > 1e-10 && std::isfinite(rcond)) {

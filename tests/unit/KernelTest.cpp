@@ -41,7 +41,7 @@ template <int D> Mat<D> momentOnLattice(KernelType kt) {
   NeighbourSettings s{kt, 2.0 * dx, NeighbourBackend::CellList};
   auto nl = buildNeighbourList<D>(c, box, s);
   Mat<D> m = Mat<D>::Zero();
-  for (Index p = nl.begin(0); p < nl.end(0); ++p) m += c.volume[nl.neighbour[p]] * nl.gradW.col(p) * nl.rij.col(p).transpose();
+  for (Index p = nl.begin(0); p < nl.end(0); ++p) m += c.volume[nl.neighbour[p]] * nl.gradW(p) * nl.rij.col(p).transpose();
   return m;
 }
 } // namespace

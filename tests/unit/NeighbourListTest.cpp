@@ -67,9 +67,8 @@ template <int D> void expectIdentical(const NeighbourList<D>& a, const Neighbour
   ASSERT_EQ(a.offset, b.offset) << what;
   ASSERT_EQ(a.neighbour, b.neighbour) << what;
   EXPECT_TRUE(a.rij == b.rij) << what << ": r_ij differ by " << (a.rij - b.rij).cwiseAbs().maxCoeff();
-  EXPECT_TRUE(a.r == b.r) << what;
   EXPECT_TRUE(a.w == b.w) << what;
-  EXPECT_TRUE(a.gradW == b.gradW) << what;
+  EXPECT_TRUE(a.gradWFactor == b.gradWFactor) << what;
   EXPECT_EQ(a.h, b.h);
   EXPECT_EQ(a.radius, b.radius);
   EXPECT_EQ(a.selfW, b.selfW);
@@ -103,12 +102,12 @@ void checkAgainstBruteForce(const ParticleCloud<D>& c, const Box<D>& box, Kernel
           ASSERT_EQ(nl.neighbour[size_t(p)], row[size_t(k)].j) << tag << " i=" << i; // same set, sorted by j
           if (k > 0) { EXPECT_LT(nl.neighbour[size_t(p) - 1], nl.neighbour[size_t(p)]); }
           for (int d = 0; d < D; ++d) EXPECT_NEAR(nl.rij(d, p), row[size_t(k)].rij[size_t(d)], 1e-14) << tag;
-          const double r = nl.r[p];
+          const double r = nl.r(p);
           EXPECT_NEAR(r, nl.rij.col(p).norm(), 1e-15) << tag;
           EXPECT_LT(r, R);
           EXPECT_NEAR(nl.w[p], ker.W(r), 1e-12 * ker.W(0.0)) << tag;
           EXPECT_GE(nl.w[p], 0.0);
-          const Vec<D> g = nl.gradW.col(p);
+          const Vec<D> g = nl.gradW(p);
           const Vec<D> gRef = r > 0 ? Vec<D>(-ker.dWdr(r) / r * nl.rij.col(p)) : Vec<D>::Zero();
           EXPECT_LE((g - gRef).norm(), 1e-12 * (1.0 + gRef.norm())) << tag;
           EXPECT_GE(nl.rij.col(p).dot(g), 0.0) << tag; // grad w points from j to i

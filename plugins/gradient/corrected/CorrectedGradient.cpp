@@ -25,7 +25,7 @@ public:
     rep.condition = rcond > 0 ? 1.0 / rcond : 1e300;
     for (sph::Index k = 0; k < out.size(); ++k) {
       const sph::Index p = nl.begin(i) + k;
-      const sph::Vec<D> g = c.volume[nl.neighbour[size_t(p)]] * (L * nl.gradW.col(p));
+      const sph::Vec<D> g = c.volume[nl.neighbour[size_t(p)]] * (L * nl.gradW(p));
       for (int d = 0; d < D; ++d) out(d, k) = g[d];
     }
   }

@@ -20,7 +20,8 @@ public:
     for (sph::Index k = 0; k < out.size(); ++k) {
       const sph::Index p = nl.begin(i) + k;
       const double Vj = c.volume[nl.neighbour[size_t(p)]];
-      for (int d = 0; d < D; ++d) out(d, k) = Vj * nl.gradW(d, p);
+      const sph::Vec<D> g = nl.gradW(p);
+      for (int d = 0; d < D; ++d) out(d, k) = Vj * g[d];
     }
   }
 };

@@ -20,8 +20,8 @@ public:
            sph::StencilRow& out, sph::RowReport&) const {
     for (sph::Index k = 0; k < out.size(); ++k) {
       const sph::Index p = nl.begin(i) + k;
-      const double r2 = nl.r[p] * nl.r[p];
-      out(0, k) = 2.0 * c.volume[nl.neighbour[size_t(p)]] * nl.rij.col(p).dot(nl.gradW.col(p)) / r2;
+      const double r2 = nl.r(p) * nl.r(p);
+      out(0, k) = 2.0 * c.volume[nl.neighbour[size_t(p)]] * nl.rij.col(p).dot(nl.gradW(p)) / r2;
     }
   }
 };

@@ -1,7 +1,7 @@
 // NeighbourList<D>: every particle's neighbours within the kernel support, in one CSR structure.
 //
 // Row i holds the pairs (i, j), j != i, sorted by j, with r_ij = r_j - r_i (minimum image in periodic
-// directions), |r_ij|, w_ij = W(|r_ij|, h) and grad w_ij = dW(|r_i - r_j|)/dr_i = -W'(r) r_ij / r, so that
+// directions), w_ij = W(|r_ij|, h) and grad w_ij = dW(|r_i - r_j|)/dr_i = -W'(r) r_ij / r, so that
 // r_ij . grad w_ij >= 0 and sum_j V_j grad w_ij (x) r_ij -> +I (shared/OPERATORS.md conventions).
 // Two interchangeable search backends fill it: a cell-linked list and nanoflann's KD-tree; rows are sorted
 // by j so both give bit-identical lists.
@@ -48,12 +48,24 @@ public:
   Index count(Index i) const { return end(i) - begin(i); }
   double meanNeighbours() const { return size() > 0 ? double(pairCount()) / double(size()) : 0.0; }
 
+  // |r_ij| and grad_i W are derived from r_ij, not stored (36 instead of 52 bytes per pair in 2D, 44 instead of
+  // 76 in 3D), and they give the bits that storing them gave.
+  double r(Index p) const { return rij.col(p).norm(); }
+  Vec<D> gradW(Index p) const { return gradWFactor[p] * rij.col(p); }
+
+  // Frees r_ij, w and grad w, keeping the CSR pattern (offset, neighbour) that stencils built on this list refer
+  // to: for a caller that has built everything it needs from the pair geometry (IsphSolver, before the PPE).
+  void releasePairGeometry() {
+    rij.resize(D, 0);
+    w.resize(0);
+    gradWFactor.resize(0);
+  }
+
   std::vector<Index> offset;             // N + 1
   std::vector<int> neighbour;            // j per pair
   Eigen::Matrix<double, D, Eigen::Dynamic> rij;   // r_j - r_i per pair (column)
-  Eigen::VectorXd r;                     // |r_ij|
   Eigen::VectorXd w;                     // W(|r_ij|)
-  Eigen::Matrix<double, D, Eigen::Dynamic> gradW; // grad_i W per pair
+  Eigen::VectorXd gradWFactor;           // -W'(r)/r per pair (0 at r = 0): grad_i W = gradWFactor r_ij
   double h = 0, radius = 0, selfW = 0;   // smoothing length, support radius, W(0)
   KernelType kernel = KernelType::WendlandC2;
 };

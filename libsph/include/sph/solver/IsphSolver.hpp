@@ -110,6 +110,7 @@ public:
 
 private:
   void useOrder(std::vector<Index> order); // the particle order of the next steps (see step 0)
+  Eigen::Matrix<double, D, Eigen::Dynamic> concentrationGradient(const NeighbourList<D>& nl) const; // step 7
   struct Impl;
   std::unique_ptr<Impl> impl_;
   IsphSettings<D> s_;

@@ -45,6 +45,9 @@ public:
   virtual std::string name() const = 0;
   // true: cheap enough to set up at every step (the solver then never uses a stale one)
   virtual bool refreshEveryStep() const { return false; }
+  // Frees the set-up; apply() needs compute() again. IsphSolver calls it after the solve for a preconditioner
+  // that is set up at every step, so that its factors do not sit in memory through the next step's build.
+  virtual void release() {}
 
   // The interface Eigen's iterative solvers call.
   Eigen::VectorXd solve(const Eigen::VectorXd& r) const { return apply(r); }
