@@ -41,6 +41,7 @@ public:
   Eigen::VectorXd apply(const Eigen::VectorXd& r) const override {
     if (missingDiagonal_) return r; // not a PPE matrix (every PPE row has its diagonal): identity
     Eigen::VectorXd x(n_);
+#pragma omp parallel for schedule(static)
     for (Index k = 0; k < n_; ++k) x[k] = r[old_[size_t(k)]];
 #pragma omp parallel for schedule(static, 1)
     for (int k = 0; k < 2; ++k) forward(x, start_[size_t(k)], start_[size_t(k) + 1]);
@@ -49,6 +50,7 @@ public:
 #pragma omp parallel for schedule(static, 1)
     for (int k = 0; k < 2; ++k) backward(x, start_[size_t(k)], start_[size_t(k) + 1]);
     Eigen::VectorXd z(n_);
+#pragma omp parallel for schedule(static)
     for (Index k = 0; k < n_; ++k) z[old_[size_t(k)]] = x[k];
     return z;
   }
@@ -60,11 +62,17 @@ private:
   void permute(const PpeMatrix& A) {
     const Index half = n_ / 2;
     std::vector<char> separator(size_t(n_), 0);
+#pragma omp parallel for schedule(static)
     for (Index i = 0; i < n_; ++i)
       for (PpeMatrix::InnerIterator it(A, i); it; ++it) {
         const Index j = it.col();
-        if (i >= half && j < half) separator[size_t(i)] = 1;
-        if (i < half && j >= half) separator[size_t(j)] = 1;
+        // a second-half row coupled to the first half, seen from either side (rows i and j may be marked by
+        // two threads at once, hence the atomic writes)
+        const Index marked = i >= half && j < half ? i : i < half && j >= half ? j : -1;
+        if (marked < 0) continue;
+        char& mark = separator[size_t(marked)];
+#pragma omp atomic write
+        mark = 1;
       }
     old_.clear();
     for (Index i = 0; i < half; ++i) old_.push_back(i);
@@ -81,20 +89,25 @@ private:
     col_.resize(size_t(row_.back()));
     value_.resize(size_t(row_.back()));
     diag_.assign(size_t(n_), -1);
-    missingDiagonal_ = false;
-    std::vector<std::pair<int, double>> entries;
-    for (Index k = 0; k < n_; ++k) {
-      entries.clear();
-      for (PpeMatrix::InnerIterator it(A, old_[size_t(k)]); it; ++it) entries.emplace_back(int(fresh[size_t(it.col())]), it.value());
-      std::sort(entries.begin(), entries.end());
-      int q = row_[size_t(k)];
-      for (const auto& [c, v] : entries) {
-        if (c == k) diag_[size_t(k)] = q;
-        col_[size_t(q)] = c;
-        value_[size_t(q++)] = v;
+    bool missing = false;
+#pragma omp parallel reduction(|| : missing)
+    {
+      std::vector<std::pair<int, double>> entries;
+#pragma omp for schedule(static)
+      for (Index k = 0; k < n_; ++k) {
+        entries.clear();
+        for (PpeMatrix::InnerIterator it(A, old_[size_t(k)]); it; ++it) entries.emplace_back(int(fresh[size_t(it.col())]), it.value());
+        std::sort(entries.begin(), entries.end());
+        int q = row_[size_t(k)];
+        for (const auto& [c, v] : entries) {
+          if (c == k) diag_[size_t(k)] = q;
+          col_[size_t(q)] = c;
+          value_[size_t(q++)] = v;
+        }
+        if (diag_[size_t(k)] < 0) missing = true;
       }
-      if (diag_[size_t(k)] < 0) missingDiagonal_ = true;
     }
+    missingDiagonal_ = missing;
   }
 
   // ILU(0) of rows [b, e), whose earlier couplings are all factorised already. slot: scratch, all -1.

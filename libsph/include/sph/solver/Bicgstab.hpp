@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -28,20 +29,28 @@ namespace sph {
 namespace bicgstab_detail {
 inline constexpr Index kBlock = 2048;
 
-// sum_k f(k) over [0, n), summed per fixed block, blocks added in order (thread-count independent)
-template <class F> double blockedSum(Index n, F f) {
+// K sums at once, sum_k f(k)[c] over [0, n) (f returns std::array<double, K>), each summed per fixed block and
+// the blocks added in order (thread-count independent); one pass and one parallel region for all K.
+template <int K, class F> std::array<double, K> blockedSums(Index n, F f) {
   const Index blocks = (n + kBlock - 1) / kBlock;
-  std::vector<double> partial(static_cast<size_t>(blocks), 0.0);
+  std::vector<std::array<double, K>> partial(static_cast<size_t>(blocks));
 #pragma omp parallel for schedule(static)
   for (Index b = 0; b < blocks; ++b) {
-    double s = 0;
+    std::array<double, K> s{};
     const Index end = std::min(n, (b + 1) * kBlock);
-    for (Index k = b * kBlock; k < end; ++k) s += f(k);
+    for (Index k = b * kBlock; k < end; ++k) {
+      const std::array<double, K> v = f(k);
+      for (int c = 0; c < K; ++c) s[size_t(c)] += v[size_t(c)];
+    }
     partial[size_t(b)] = s;
   }
-  double total = 0;
-  for (double s : partial) total += s;
+  std::array<double, K> total{};
+  for (const auto& s : partial)
+    for (int c = 0; c < K; ++c) total[size_t(c)] += s[size_t(c)];
   return total;
+}
+template <class F> double blockedSum(Index n, F f) {
+  return blockedSums<1>(n, [&](Index k) { return std::array<double, 1>{f(k)}; })[0];
 }
 inline double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return blockedSum(a.size(), [&](Index k) { return a[k] * b[k]; });
@@ -78,10 +87,11 @@ BicgstabResult bicgstab(const Op& A, const Eigen::VectorXd& b, Eigen::VectorXd& 
   r0 = r;
   double r0Norm2 = dot(r0, r0), rNorm2 = r0Norm2;
   double rho = 1, alpha = 1, omega = 1;
+  double rhoNext = r0Norm2; // r0.r, summed with |r|^2 at the end of each iteration
   int i = 0, restarts = 0;
   while (rNorm2 > threshold && i < maxIterations) {
     const double rhoOld = rho;
-    rho = dot(r0, r);
+    rho = rhoNext;
     if (std::abs(rho) < eps2 * r0Norm2) { // r0 has become orthogonal to r: restart from the true residual
       residual();
       r0 = r;
@@ -98,13 +108,17 @@ BicgstabResult bicgstab(const Op& A, const Eigen::VectorXd& b, Eigen::VectorXd& 
     for (Index k = 0; k < n; ++k) s[k] = r[k] - alpha * v[k];
     z = M.solve(s);
     A.apply(z, t);
-    const double tt = dot(t, t);
-    omega = tt > 0 ? dot(t, s) / tt : 0.0;
-    rNorm2 = bicgstab_detail::blockedSum(n, [&](Index k) {
+    const auto [tt, ts] = bicgstab_detail::blockedSums<2>(n, [&](Index k) {
+      return std::array<double, 2>{t[k] * t[k], t[k] * s[k]};
+    });
+    omega = tt > 0 ? ts / tt : 0.0;
+    const auto sums = bicgstab_detail::blockedSums<2>(n, [&](Index k) {
       x[k] += alpha * y[k] + omega * z[k];
       r[k] = s[k] - omega * t[k];
-      return r[k] * r[k];
+      return std::array<double, 2>{r[k] * r[k], r0[k] * r[k]};
     });
+    rNorm2 = sums[0];
+    rhoNext = sums[1];
     ++i;
   }
   res.iterations = i;
