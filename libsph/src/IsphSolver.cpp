@@ -165,19 +165,21 @@ template <int D> std::vector<Index> cellOrder(const ParticleCloud<D>& X, double 
 // when the step throws), so that callers, output and checkpoints never see the step's order.
 template <int D> class CellOrderScope {
 public:
-  CellOrderScope(ParticleCloud<D>& X, const std::vector<Index>& order) : X_(X), order_(order) { X_.permute(order_); }
+  // back: the inverse of order (back[order[k]] = k)
+  CellOrderScope(ParticleCloud<D>& X, const std::vector<Index>& order, const std::vector<Index>& back)
+      : X_(X), back_(back) {
+    X_.permute(order);
+  }
   ~CellOrderScope() { restore(); }
   void restore() {
     if (done_) return;
-    std::vector<Index> back(order_.size());
-    for (size_t k = 0; k < order_.size(); ++k) back[size_t(order_[k])] = Index(k);
-    X_.permute(back);
+    X_.permute(back_);
     done_ = true;
   }
 
 private:
   ParticleCloud<D>& X_;
-  const std::vector<Index>& order_;
+  const std::vector<Index>& back_;
   bool done_ = false;
 };
 
@@ -194,7 +196,7 @@ template <int D> struct IsphSolver<D>::Impl {
   bool sameLaplacian = false;
   // Cell order (see reorder in step 0): order[k] is the caller's index of the particle the step calls k.
   // fluid, walls and wallVelocity are in cell order. Identity when reordering is off.
-  std::vector<Index> order;
+  std::vector<Index> order, inverseOrder; // inverseOrder[order[k]] = k
   std::vector<char> fluid;
   std::vector<Index> walls;           // indices (cell order) of wall particles
   std::vector<Vec<D>> wallVelocity;
@@ -282,6 +284,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // time step
   double umax = s_.referenceVelocity;
   const auto& velocity = X.vector("velocity");
+#pragma omp parallel for schedule(static) reduction(max : umax)
   for (Index i = 0; i < n; ++i)
     umax = std::max(umax, isFluid_[size_t(i)] ? velocity.row(i).norm() : wallVelocity_[size_t(i)].norm());
   double dt = umax > 0 ? s_.cfl * h / umax : s_.dtMax;
@@ -297,7 +300,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // renewals every step uses the same order, and the order depends on the positions only (restarts repeat it).
   auto& im = *impl_;
   if (s_.reorderParticles && im.preconditionerAge >= s_.ppePreconditionerInterval) useOrder(cellOrder<D>(X, h));
-  CellOrderScope<D> inCellOrder(X, im.order);
+  CellOrderScope<D> inCellOrder(X, im.order, im.inverseOrder);
   auto& u = X.vector("velocity");
   auto& p = X.scalar("pressure");
   const auto& fluid = im.fluid;
@@ -335,6 +338,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   }
   const auto ties = buildPointInterpolation<D>(X, s_.domain, fluid, mirror, s_.kernel, h);
   auto extend = [&](typename ParticleCloud<D>::VectorField& v) { // no-slip: v_w = 2 U_w - v(m(w))
+#pragma omp parallel for schedule(static)
     for (size_t k = 0; k < walls.size(); ++k) {
       Vec<D> vm = Vec<D>::Zero();
       for (Index q = ties.offset[k]; q < ties.offset[k + 1]; ++q) vm += ties.weight[size_t(q)] * v.row(ties.source[size_t(q)]).transpose();
@@ -349,6 +353,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   if (s_.viscosity > 0) {
     for (int d = 0; d < D; ++d) {
       const Eigen::VectorXd l = lapV.apply(0, u.col(d));
+#pragma omp parallel for schedule(static)
       for (Index i = 0; i < n; ++i)
         if (fluid[size_t(i)]) us(i, d) += dt * s_.viscosity * l[i];
     }
@@ -436,10 +441,12 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // 6. projection and move
   for (int d = 0; d < D; ++d) {
     const Eigen::VectorXd g = grad.apply(d, p);
+#pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
       if (fluid[size_t(i)]) us(i, d) -= dt / rho * g[i];
   }
   u = us;
+#pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i)
     if (fluid[size_t(i)]) X.position.row(i) += dt * u.row(i);
   info.timings.other += since(t);
@@ -461,6 +468,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
       if (len > lim) dr *= lim / len;
       shift.row(i) = dr.transpose();
     }
+#pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       if (!fluid[size_t(i)]) continue;
       const Vec<D> dr = shift.row(i).transpose();
@@ -474,8 +482,10 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // Keep fluid particles in the box: wrap periodic directions; a particle that crossed a wall face (the mirror
   // ties give no repulsion, so this can happen near the lid corners) is reflected back inside, its normal
   // velocity set to the wall's, and the event counted.
+  Index reflections = 0;
   for (int d = 0; d < D; ++d) {
     const double lo = s_.domain.lo[d], hi = s_.domain.hi[d], L = hi - lo;
+#pragma omp parallel for schedule(static) reduction(+ : reflections)
     for (Index i = 0; i < n; ++i) {
       if (!fluid[size_t(i)]) continue;
       double& x = X.position(i, d);
@@ -485,17 +495,19 @@ template <int D> StepInfo IsphSolver<D>::step() {
       } else if (x < lo || x > hi) {
         x = x < lo ? std::min(2 * lo - x, lo + 0.5 * s_.dx) : std::max(2 * hi - x, hi - 0.5 * s_.dx);
         u(i, d) = 0.0;
-        ++info.wallReflections;
+        ++reflections;
       }
     }
   }
+  info.wallReflections = reflections;
   extend(u); // walls carry their no-slip extension for output and probes
 
   time_ += dt;
   ++step_;
   info.step = step_;
   info.time = time_;
-  double md = 0, ms = 0;
+  double md = 0, ms = 0; // maxima: the same for any thread count
+#pragma omp parallel for schedule(static) reduction(max : md, ms)
   for (Index i = 0; i < n; ++i)
     if (fluid[size_t(i)]) { md = std::max(md, std::abs(div[i])); ms = std::max(ms, u.row(i).norm()); }
   info.maxDivergence = md;
@@ -513,6 +525,8 @@ template <int D> void IsphSolver<D>::useOrder(std::vector<Index> order) {
   im.fluid.resize(n);
   im.wallVelocity.resize(n);
   im.walls.clear();
+  im.inverseOrder.resize(n);
+  for (size_t k = 0; k < n; ++k) im.inverseOrder[size_t(im.order[k])] = Index(k);
   for (size_t k = 0; k < n; ++k) {
     im.fluid[k] = isFluid_[size_t(im.order[k])];
     im.wallVelocity[k] = wallVelocity_[size_t(im.order[k])];

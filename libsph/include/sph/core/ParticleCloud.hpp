@@ -99,6 +99,7 @@ public:
     const Index n = size();
     auto rows = [&](const auto& a) {
       std::decay_t<decltype(a)> b(a.rows(), a.cols());
+#pragma omp parallel for schedule(static)
       for (Index k = 0; k < n; ++k) b.row(k) = a.row(order[size_t(k)]);
       return b;
     };
