@@ -468,6 +468,9 @@ void benchApply(const Options& o, const Registry& reg, double size, const std::m
   // Bytes moved per apply: per pair one weight (8), one neighbour index (4) and one gathered value phi_j (8);
   // per row the offset (8), phi_i (8) and the result (8).
   const double bytes = double(st.pairs()) * (8 + 4 + 8) + double(n) * (8 + 8 + 8);
+  // The traffic that must come from memory: weights, indices, offsets, phi and the result once (the gathered
+  // phi_j of a cell-ordered cloud come from cache).
+  const double compulsory = double(st.pairs()) * (8 + 4) + double(n) * (8 + 8 + 8);
   for (int t : o.threads) {
     omp_set_num_threads(t);
     const auto t0 = clk::now();
@@ -483,7 +486,12 @@ void benchApply(const Options& o, const Registry& reg, double size, const std::m
     std::vector<std::pair<std::string, std::string>> extra{
         {"GB_per_s", fmt(gb)}, {"bytes_per_apply", fmt(bytes)}, {"pairs", std::to_string(st.pairs())},
         {"applies_per_sample", std::to_string(inner)}};
-    if (auto it = streamGBs.find(t); it != streamGBs.end()) extra.push_back({"fraction_of_triad", fmt(gb / it->second, 3)});
+    const double cgb = compulsory / best.seconds / 1e9;
+    extra.push_back({"compulsory_GB_per_s", fmt(cgb)});
+    if (auto it = streamGBs.find(t); it != streamGBs.end()) {
+      extra.push_back({"fraction_of_triad", fmt(gb / it->second, 3)});
+      extra.push_back({"compulsory_fraction_of_triad", fmt(cgb / it->second, 3)});
+    }
     extra.push_back({"check", fmt(out[n / 2])});
     best.addTo(extra);
     res.add({"apply", D, n, t, "FULL_INVERSE2", best.seconds, best.seconds / double(n) * 1e6, extra});
@@ -658,9 +666,13 @@ void writeMarkdown(const fs::path& file, const Results& res, const Options& o, d
   if (has("apply")) {
     md << "## apply — Stencil::apply, FULL_INVERSE2 Laplacian, one component\n\n"
           "bytes = pairs × (8 weight + 4 index + 8 gathered φ_j) + rows × (8 offset + 8 φ_i + 8 result); "
-          "GB/s = bytes / time; fraction = GB/s / triad GB/s at the same thread count.\n\n";
+          "GB/s = bytes / time; fraction = GB/s / triad GB/s at the same thread count. The compulsory columns count "
+          "only what must come from memory, pairs × (8 + 4) + rows × 24 (the gathered φ_j of a cell-ordered cloud "
+          "are cache hits): the stricter measure.\n\n";
     table(md, res, "apply", "model",
-          {{"GB_per_s", "GB/s"}, {"fraction_of_triad", "fraction of triad"}, {"pairs", "pairs"},
+          {{"GB_per_s", "GB/s"}, {"fraction_of_triad", "fraction of triad"},
+           {"compulsory_GB_per_s", "compulsory GB/s"}, {"compulsory_fraction_of_triad", "compulsory fraction"},
+           {"pairs", "pairs"},
            {"bytes_per_apply", "bytes/apply"}});
   }
   if (has("isph")) {
