@@ -218,7 +218,7 @@ Schema solverSchema() {
       .optional("maxIterations", Spec::integer().greaterThan(0), 2000, "iteration limit of the pressure solve")
       .optional("preconditioner", Spec::oneOf(pressurePreconditionerNames()), "auto",
                 "ilu0 (zero-fill incomplete LU, set up every step), ilut (Eigen IncompleteLUT), amg (hypre "
-                "BoomerAMG: flat iteration counts at large N), or auto (ilu0 up to 20000 particles, amg above)");
+                "BoomerAMG: flat iteration counts at large N), or auto (ilu0 up to 20000 particles in 2D and 200000 in 3D, amg above)");
   Schema shifting;
   shifting.optional("enabled", Spec::boolean(), true, "Fickian particle shifting on/off")
       .optional("A", Spec::number().greaterThan(0), 2.0, "diffusion coefficient D = A h |u| dt")

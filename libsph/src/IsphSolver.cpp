@@ -227,7 +227,7 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
   cloud_.scalar("pressure");
   if (s_.shifting) cloud_.vector("shift");
   impl_->pressureGuess = cloud_.scalar("pressure");
-  impl_->preconditioner = makePressurePreconditioner(s_.ppePreconditioner, cloud_.size());
+  impl_->preconditioner = makePressurePreconditioner(s_.ppePreconditioner, cloud_.size(), D);
 }
 
 template <int D> IsphSolver<D>::~IsphSolver() = default;

@@ -11,13 +11,15 @@ const std::vector<std::string>& pressurePreconditionerNames() {
   return names;
 }
 
-std::string resolvePressurePreconditioner(const std::string& name, Index unknowns) {
+Index autoAmgAbove(int dimension) { return dimension >= 3 ? kAutoAmgAbove3D : kAutoAmgAbove; }
+
+std::string resolvePressurePreconditioner(const std::string& name, Index unknowns, int dimension) {
   if (name != "auto") return name;
-  return unknowns > kAutoAmgAbove ? "amg" : "ilu0";
+  return unknowns > autoAmgAbove(dimension) ? "amg" : "ilu0";
 }
 
-std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::string& name, Index unknowns) {
-  const std::string resolved = resolvePressurePreconditioner(name, unknowns);
+std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::string& name, Index unknowns, int dimension) {
+  const std::string resolved = resolvePressurePreconditioner(name, unknowns, dimension);
   if (resolved == "ilut") return makeIlutPreconditioner();
   if (resolved == "ilu0") return makeIluZeroPreconditioner();
   if (resolved == "amg") return makeBoomerAmgPreconditioner();

@@ -84,6 +84,8 @@ TEST(PressurePreconditioner, IluZeroIsTheExactLuWithoutFillAndApproximateWithFil
 TEST(PressurePreconditioner, AutoChoosesBySizeAndUnknownNamesAreRefused) {
   EXPECT_EQ(resolvePressurePreconditioner("auto", 11236), "ilu0");
   EXPECT_EQ(resolvePressurePreconditioner("auto", 100000), "amg");
+  EXPECT_EQ(resolvePressurePreconditioner("auto", 100000, 3), "ilu0"); // 3D: ilu0 up to 2e5
+  EXPECT_EQ(resolvePressurePreconditioner("auto", 300000, 3), "amg");
   EXPECT_EQ(resolvePressurePreconditioner("ilut", 1000000), "ilut");
   EXPECT_NE(test::userErrorOf([] { makePressurePreconditioner("ilu1", 10); }).find("valid: auto, ilu0, ilut, amg"),
             std::string::npos);

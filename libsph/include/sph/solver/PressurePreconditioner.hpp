@@ -15,12 +15,16 @@
 //         (1 + min(1e-4, 1/N)): the PPE matrix is singular (constants are its null space, closed by the zero-mean rank-one
 //         term outside the matrix), and the coarsest-level direct solve of a singular matrix returns garbage.
 //
-//   auto  ilu0 up to kAutoAmgAbove unknowns, amg above. Measured (December 15, quiet machine, default OpenMP wait
+//   auto  ilu0 up to kAutoAmgAbove unknowns in 2D (kAutoAmgAbove3D in 3D), amg above. Measured (December 15, quiet machine, default OpenMP wait
 //         policy; sphBench --only isph --ppe ilut,ilu0,amg, periodic Taylor-Green, one step, 1 / 2 threads, ilu0
 //         still in natural order): N = 1e4: ilut 85 / 67 ms, ilu0 62 / 46 ms, amg 65 / 47 ms; N = 4e4: ilut
 //         391 / 301 ms, ilu0 259 / 202 ms, amg 208 / 157 ms. On the Re = 1000 cavity (11,236 particles, first
 //         0.5 L/U = 193 steps): two-domain ilu0 13.0 s on 1 thread and 8.0 s on 2 (41.5 iterations per step),
 //         ilut 14.3 s on 2 threads (21.2), amg 12.1 s on 2 threads (12.5).
+//         In 3D the switch is at kAutoAmgAbove3D = 2e5: ilu0's iterations grow more slowly there (12.7 at 1e4,
+//         22.7 at 1e5, 33 at 2e5), and on 2 threads a step took 2.55 s with ilu0 against 3.56 s with amg at 1e5,
+//         5.41 s against 7.86 s at 2e5 (sphBench --dims 3 --threads 2 --only isph --ppe ilu0,amg, December 15,
+//         third session); ilu0 also needs less memory (6.9 against 9.4-9.5 kB per particle).
 
 // Both expect the PPE rows with positive diagonals (IsphSolver assembles -Laplacian in the fluid rows), which
 // is the sign convention algebraic multigrid needs (an M-matrix-like operator); ILUT is invariant to row signs.
@@ -56,9 +60,11 @@ public:
 
 // Names accepted by makePressurePreconditioner, for the schema's "valid: ..." list.
 const std::vector<std::string>& pressurePreconditionerNames();
-inline constexpr Index kAutoAmgAbove = 20000;
-std::string resolvePressurePreconditioner(const std::string& name, Index unknowns); // "auto" -> ilu0 or amg
-std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::string& name, Index unknowns);
+// auto: ilu0 up to these sizes, amg above (2D; 3D, where ilu0's iterations grow more slowly with N).
+inline constexpr Index kAutoAmgAbove = 20000, kAutoAmgAbove3D = 200000;
+Index autoAmgAbove(int dimension);
+std::string resolvePressurePreconditioner(const std::string& name, Index unknowns, int dimension = 2); // "auto" -> ilu0 or amg
+std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::string& name, Index unknowns, int dimension = 2);
 std::unique_ptr<PressurePreconditioner> makeIlutPreconditioner();
 std::unique_ptr<PressurePreconditioner> makeIluZeroPreconditioner();
 std::unique_ptr<PressurePreconditioner> makeBoomerAmgPreconditioner();
