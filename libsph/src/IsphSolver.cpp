@@ -319,8 +319,8 @@ template <int D> StepInfo IsphSolver<D>::step() {
   info.illConditionedRows = lapP.stats.illConditioned;
   info.timings.stencils = since(t);
   // The shifting's concentration gradient (step 7) needs the pair geometry too; with it taken now, the list keeps
-  // only the CSR pattern the stencils refer to, which lowers the step's peak memory (the PPE's) by ~0.7 kB per
-  // particle in 2D.
+  // only the CSR pattern the stencils refer to, and the PPE phase does not hold r_ij, w and the grad-w factor
+  // (32 B per pair in 2D, ~0.65 kB per particle).
   const auto gradC = s_.shifting ? concentrationGradient(nl) : Eigen::Matrix<double, D, Eigen::Dynamic>();
   nl.releasePairGeometry();
   info.timings.shifting = since(t);

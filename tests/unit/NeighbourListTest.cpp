@@ -219,6 +219,22 @@ TEST(NeighbourList, IndependentOfThreadCount) {
   }
 }
 
+// Releasing the pair geometry keeps the CSR pattern (what stencils built on the list refer to) and frees the rest.
+TEST(NeighbourList, ReleasingThePairGeometryKeepsThePattern) {
+  const auto box = makeBox<2>({true, false});
+  const auto c = randomCloud<2>(box, 500, 13);
+  auto nl = buildNeighbourList<2>(c, box, {KernelType::WendlandC2, 0.06, NeighbourBackend::CellList});
+  const auto offset = nl.offset;
+  const auto neighbour = nl.neighbour;
+  ASSERT_GT(nl.pairCount(), 0);
+  nl.releasePairGeometry();
+  EXPECT_EQ(nl.offset, offset);
+  EXPECT_EQ(nl.neighbour, neighbour);
+  EXPECT_EQ(nl.rij.cols(), 0);
+  EXPECT_EQ(nl.w.size(), 0);
+  EXPECT_EQ(nl.gradWFactor.size(), 0);
+}
+
 TEST(NeighbourList, TooSmallPeriodicBoxIsUserError) {
   for (auto b : {NeighbourBackend::CellList, NeighbourBackend::KdTree}) {
     // Support radius 2h = 0.5: a periodic length must exceed 1.0.
