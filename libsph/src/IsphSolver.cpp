@@ -321,9 +321,12 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // The shifting's concentration gradient (step 7) needs the pair geometry too; with it taken now, the list keeps
   // only the CSR pattern the stencils refer to, and the PPE phase does not hold r_ij, w and the grad-w factor
   // (32 B per pair in 2D, ~0.65 kB per particle).
-  const auto gradC = s_.shifting ? concentrationGradient(nl) : Eigen::Matrix<double, D, Eigen::Dynamic>();
+  Eigen::Matrix<double, D, Eigen::Dynamic> gradC;
+  if (s_.shifting) {
+    gradC = concentrationGradient(nl);
+    info.timings.shifting = since(t);
+  }
   nl.releasePairGeometry();
-  info.timings.shifting = since(t);
 
   // 2. wall mirror ties
   std::vector<Vec<D>> mirror(walls.size());
