@@ -18,7 +18,15 @@
 // entries): 32 BiCGSTAB iterations in natural order and 36 in this order, against ILUT's 14, at 0.26 ms per
 // application against ILUT's 0.68 ms. A pivot smaller than 1e-12 of its row's original diagonal is replaced by
 // that diagonal (a guard; not seen on the shipped cases).
+//
+// Precision. The factorisation runs in double; the solves then read L and U in single precision (4 B instead of 8
+// per entry, a third less traffic per solve) and multiply by the inverse pivots instead of dividing. The rows are
+// summed in four interleaved partial sums (sph/core/InterleavedSum.hpp); the vectors stay in double. A preconditioner
+// only has to be close to A^-1, and BiCGSTAB still converges on the double-precision system: on the Re = 1000
+// cavity to t = 1, 26.2 iterations per step against 26.1, and the PPE solve of the 10^4 Taylor-Green bench took
+// 0.82-0.95 of its time (three alternating runs, 1 thread).
 #include "sph/solver/PressurePreconditioner.hpp"
+#include "sph/core/InterleavedSum.hpp"
 
 #include <algorithm>
 #include <array>
@@ -36,6 +44,16 @@ public:
 #pragma omp parallel for schedule(static, 1)
     for (int k = 0; k < 2; ++k) factorRows(start_[size_t(k)], start_[size_t(k) + 1], slot[size_t(k)]);
     factorRows(start_[2], n_, slot[0]); // the separator, after both domains
+    if (missingDiagonal_) return;
+    // The solves read the factors in single precision and multiply by the inverse pivots (see the header).
+    factor_.resize(value_.size());
+    inversePivot_.resize(size_t(n_));
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n_; ++i) {
+      for (int q = row_[size_t(i)]; q < row_[size_t(i) + 1]; ++q) factor_[size_t(q)] = float(value_[size_t(q)]);
+      inversePivot_[size_t(i)] = 1.0 / value_[size_t(diag_[size_t(i)])];
+    }
+    std::vector<double>().swap(value_);
   }
 
   Eigen::VectorXd apply(const Eigen::VectorXd& r) const override {
@@ -132,16 +150,13 @@ private:
   }
   void forward(Eigen::VectorXd& x, Index b, Index e) const { // L y = r, unit diagonal
     for (Index i = b; i < e; ++i) {
-      double s = x[i];
-      for (int q = row_[size_t(i)]; q < diag_[size_t(i)]; ++q) s -= value_[size_t(q)] * x[col_[size_t(q)]];
-      x[i] = s;
+      x[i] -= interleavedSum(row_[size_t(i)], diag_[size_t(i)], [&](int q) { return double(factor_[size_t(q)]) * x[col_[size_t(q)]]; });
     }
   }
   void backward(Eigen::VectorXd& x, Index b, Index e) const { // U z = y
     for (Index i = e - 1; i >= b; --i) {
-      double s = x[i];
-      for (int q = diag_[size_t(i)] + 1; q < row_[size_t(i) + 1]; ++q) s -= value_[size_t(q)] * x[col_[size_t(q)]];
-      x[i] = s / value_[size_t(diag_[size_t(i)])];
+      const double s = interleavedSum(diag_[size_t(i)] + 1, row_[size_t(i) + 1], [&](int q) { return double(factor_[size_t(q)]) * x[col_[size_t(q)]]; });
+      x[i] = (x[i] - s) * inversePivot_[size_t(i)];
     }
   }
 
@@ -149,13 +164,16 @@ private:
     std::vector<Index>().swap(old_);
     for (auto* v : {&row_, &col_, &diag_}) std::vector<int>().swap(*v);
     std::vector<double>().swap(value_);
+    std::vector<double>().swap(inversePivot_);
+    std::vector<float>().swap(factor_);
   }
 
   Index n_ = 0;
   std::array<Index, 3> start_{};
   std::vector<Index> old_;
   std::vector<int> row_, col_, diag_;
-  std::vector<double> value_;
+  std::vector<double> value_, inversePivot_; // value_: the factorisation's working copy, freed after compute()
+  std::vector<float> factor_;                 // L and U off the diagonal, as the solves read them
   bool missingDiagonal_ = false;
 };
 } // namespace

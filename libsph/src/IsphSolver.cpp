@@ -1,5 +1,6 @@
 // ISPH projection step (see sph/solver/IsphSolver.hpp for the method).
 #include "sph/solver/IsphSolver.hpp"
+#include "sph/core/InterleavedSum.hpp"
 #include "sph/operators/PointInterpolation.hpp"
 #include "sph/solver/Bicgstab.hpp"
 #include "sph/solver/PressurePreconditioner.hpp"
@@ -31,9 +32,7 @@ struct ConstrainedOperator {
     const double* value = A.valuePtr();
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-      double sum = 0;
-      for (int q = outer[i]; q < outer[i + 1]; ++q) sum += value[q] * x[inner[q]];
-      y[i] = sum + cwx * s[i];
+      y[i] = interleavedSum(outer[i], outer[i + 1], [&](int q) { return value[q] * x[inner[q]]; }) + cwx * s[i];
     }
   }
   Eigen::VectorXd operator*(const Eigen::VectorXd& x) const {

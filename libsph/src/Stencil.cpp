@@ -1,5 +1,6 @@
 // Stencil apply and matrix conversion (see sph/operators/Stencil.hpp).
 #include "sph/operators/Stencil.hpp"
+#include "sph/core/InterleavedSum.hpp"
 
 namespace sph {
 
@@ -20,8 +21,7 @@ void Stencil::apply(int c, const Eigen::VectorXd& phi, Eigen::VectorXd& out) con
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     const double fi = f[i];
-    double s = 0;
-    for (Index p = off[i]; p < off[i + 1]; ++p) s += w[p] * (f[nb[p]] - fi);
+    const double s = interleavedSum(off[i], off[i + 1], [&](Index p) { return w[p] * (f[nb[p]] - fi); });
     out[i] = addsIdentity ? fi + s : s;
   }
 }

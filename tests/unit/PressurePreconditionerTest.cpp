@@ -59,7 +59,8 @@ TEST(PressurePreconditioner, AmgIterationsStayNearlyFlatUnderRefinement) {
 
 TEST(PressurePreconditioner, IluZeroIsTheExactLuWithoutFillAndApproximateWithFill) {
   // Two decoupled non-symmetric tridiagonal blocks (rows 0..24, 25..49): no separator rows, and the LU factors
-  // keep the pattern, so ILU(0) is the exact LU.
+  // keep the pattern, so ILU(0) is the exact LU, up to the single precision in which the solves read the factors
+  // (float epsilon 6e-8; measured 1.4e-8 relative).
   const int n = 50;
   std::vector<Eigen::Triplet<double>> t;
   for (int i = 0; i < n; ++i) {
@@ -74,7 +75,7 @@ TEST(PressurePreconditioner, IluZeroIsTheExactLuWithoutFillAndApproximateWithFil
   auto ilu = makePressurePreconditioner("ilu0", 0);
   EXPECT_TRUE(ilu->refreshEveryStep());
   ilu->compute(T);
-  EXPECT_LT((ilu->apply(T * x) - x).norm(), 1e-12 * x.norm());
+  EXPECT_LT((ilu->apply(T * x) - x).norm(), 1e-6 * x.norm());
   const PpeMatrix A = poisson2d(12); // control: 2D elimination fills in, so ILU(0) is not exact
   Eigen::VectorXd y = Eigen::VectorXd::LinSpaced(A.rows(), 0.0, 1.0);
   ilu->compute(A);
