@@ -1,5 +1,6 @@
 // Moving-least-squares point interpolation (see sph/operators/PointInterpolation.hpp).
 #include "sph/operators/PointInterpolation.hpp"
+#include "sph/core/ReciprocalCondition.hpp"
 #include "sph/neighbours/CellListSearch.hpp"
 
 #include <Eigen/LU>
@@ -50,7 +51,7 @@ PointInterpolation<D> buildPointInterpolation(const ParticleCloud<D>& cloud, con
           continue;
         }
         Eigen::PartialPivLU<Eigen::Matrix<double, D + 1, D + 1>> lu(M);
-        const bool mls = lu.rcond() > 1e-8;
+        const bool mls = reciprocalCondition(M, lu) > 1e-8;
         P a = P::Zero();
         if (mls) a = lu.solve(P::Unit(0));
         row.shepard = !mls;

@@ -1,5 +1,6 @@
 // TaylorSystem gather and the guarded solve (see sph/operators/TaylorSystem.hpp).
 #include "sph/operators/TaylorSystem.hpp"
+#include "sph/core/ReciprocalCondition.hpp"
 #include "sph/operators/CorrectionMatrix.hpp"
 
 #include <Eigen/LU>
@@ -53,7 +54,7 @@ bool correctionMatrix(Index i, const ParticleCloud<D>& cloud, const NeighbourLis
   for (Index p = nl.begin(i); p < nl.end(i); ++p)
     moment.noalias() += cloud.volume[nl.neighbour[size_t(p)]] * nl.gradW(p) * nl.rij.col(p).transpose();
   Eigen::PartialPivLU<Mat<D>> lu(moment);
-  rcond = nl.count(i) > 0 ? lu.rcond() : 0.0;
+  rcond = nl.count(i) > 0 ? reciprocalCondition(moment, lu) : 0.0;
   if (rcond > 1e-10 && std::isfinite(rcond)) {
     L = lu.inverse();
     return true;

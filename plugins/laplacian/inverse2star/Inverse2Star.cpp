@@ -17,8 +17,9 @@ public:
   bool coefficients(const typename Base::System& s, const typename Base::EMat& E, typename Base::EMat& G,
                     sph::TaylorForm&, sph::RowReport& rep) const {
     const sph::Mat<D> Kbb = s.system(s.q, s.Wseed).template topLeftCorner<D, D>();
-    Eigen::PartialPivLU<sph::Mat<D>> lu(Kbb.transpose());
-    const double rc = lu.rcond();
+    const sph::Mat<D> Kt = Kbb.transpose();
+    Eigen::PartialPivLU<sph::Mat<D>> lu(Kt);
+    const double rc = sph::reciprocalCondition(Kt, lu);
     rep.condition = rc > 0 ? 1.0 / rc : 1e300;
     if (!(rc > 1e-12)) return false;
     G.setZero();

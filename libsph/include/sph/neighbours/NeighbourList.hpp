@@ -75,13 +75,15 @@ public:
 template <int D>
 NeighbourList<D> buildNeighbourList(const ParticleCloud<D>& cloud, const Box<D>& box, const NeighbourSettings& s);
 
-// Minimum-image difference b - a.
+// Minimum-image difference b - a: d_k -= L_k nearbyint(d_k / L_k) in periodic directions. Pairs within half a
+// period (all but those across the boundary) skip the rounding, which without SSE4.1 is a libm call and made the
+// search of a periodic cloud 3x slower than that of a walled one; the result has the same bits.
 template <int D> inline Vec<D> minimumImage(const Vec<D>& a, const Vec<D>& b, const Box<D>& box) {
   Vec<D> d = b - a;
   for (int k = 0; k < D; ++k)
     if (box.periodic[k]) {
-      const double L = box.hi[k] - box.lo[k];
-      d[k] -= L * std::nearbyint(d[k] / L);
+      const double L = box.hi[k] - box.lo[k], t = d[k] / L;
+      if (std::abs(t) > 0.5) d[k] -= L * std::nearbyint(t);
     }
   return d;
 }

@@ -15,6 +15,7 @@
 // for the quadratics h with gamma^T K h = e^T h. As a stencil (gamma fixed per particle):
 //   out_i = sum_k a_ik (phi_k - phi_i),  a_ik = 2 [ W_k (gamma . T_k) - V_k g~w_ik . s ],  s = sum_j W_j (gamma . T_j) r_ij.
 #pragma once
+#include "sph/core/ReciprocalCondition.hpp"
 #include "sph/operators/LocalStencilModel.hpp"
 
 #include <Eigen/LU>
@@ -81,11 +82,13 @@ template <int D> struct TaylorSystem {
 };
 
 // Solve K^T Gamma = E (one column per output component). Returns false (Gamma untouched) when K's reciprocal
-// condition estimate (LU, 1-norm) is below minRcond or the result is not finite; `rcond` receives the estimate.
+// condition number (1-norm, sph/core/ReciprocalCondition.hpp) is below minRcond or the result is not finite;
+// `rcond` receives it.
 template <int D, class EM>
 bool solveTransposed(const typename TaylorSystem<D>::MatM& K, const EM& E, EM& Gamma, double minRcond, double& rcond) {
-  Eigen::PartialPivLU<typename TaylorSystem<D>::MatM> lu(K.transpose());
-  rcond = lu.rcond();
+  const typename TaylorSystem<D>::MatM Kt = K.transpose();
+  Eigen::PartialPivLU<typename TaylorSystem<D>::MatM> lu(Kt);
+  rcond = reciprocalCondition(Kt, lu);
   if (!(rcond >= minRcond) || !std::isfinite(rcond)) return false;
   const EM g = lu.solve(E);
   if (!g.allFinite()) return false;
