@@ -58,18 +58,14 @@ public:
 
   Eigen::VectorXd apply(const Eigen::VectorXd& r) const override {
     if (missingDiagonal_) return r; // not a PPE matrix (every PPE row has its diagonal): identity
-    Eigen::VectorXd x(n_);
-#pragma omp parallel for schedule(static)
-    for (Index k = 0; k < n_; ++k) x[k] = r[old_[size_t(k)]];
+    // x: the solution in the factor's order; r is read and z written in the original order as the rows go.
+    Eigen::VectorXd x(n_), z(n_);
 #pragma omp parallel for schedule(static, 1)
-    for (int k = 0; k < 2; ++k) forward(x, start_[size_t(k)], start_[size_t(k) + 1]);
-    forward(x, start_[2], n_);
-    backward(x, start_[2], n_);
+    for (int k = 0; k < 2; ++k) forward(r, x, start_[size_t(k)], start_[size_t(k) + 1]);
+    forward(r, x, start_[2], n_);
+    backward(x, z, start_[2], n_);
 #pragma omp parallel for schedule(static, 1)
-    for (int k = 0; k < 2; ++k) backward(x, start_[size_t(k)], start_[size_t(k) + 1]);
-    Eigen::VectorXd z(n_);
-#pragma omp parallel for schedule(static)
-    for (Index k = 0; k < n_; ++k) z[old_[size_t(k)]] = x[k];
+    for (int k = 0; k < 2; ++k) backward(x, z, start_[size_t(k)], start_[size_t(k) + 1]);
     return z;
   }
   bool refreshEveryStep() const override { return true; }
@@ -148,15 +144,17 @@ private:
       if (!(std::abs(pivot) > 1e-12 * std::abs(original))) pivot = original != 0 ? original : 1.0;
     }
   }
-  void forward(Eigen::VectorXd& x, Index b, Index e) const { // L y = r, unit diagonal
+  void forward(const Eigen::VectorXd& r, Eigen::VectorXd& x, Index b, Index e) const { // L y = r, unit diagonal
     for (Index i = b; i < e; ++i) {
+      x[i] = r[old_[size_t(i)]];
       x[i] -= interleavedSum(row_[size_t(i)], diag_[size_t(i)], [&](int q) { return double(factor_[size_t(q)]) * x[col_[size_t(q)]]; });
     }
   }
-  void backward(Eigen::VectorXd& x, Index b, Index e) const { // U z = y
+  void backward(Eigen::VectorXd& x, Eigen::VectorXd& z, Index b, Index e) const { // U x = y; z = x in the original order
     for (Index i = e - 1; i >= b; --i) {
       const double s = interleavedSum(diag_[size_t(i)] + 1, row_[size_t(i) + 1], [&](int q) { return double(factor_[size_t(q)]) * x[col_[size_t(q)]]; });
       x[i] = (x[i] - s) * inversePivot_[size_t(i)];
+      z[old_[size_t(i)]] = x[i];
     }
   }
 
