@@ -40,9 +40,16 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const S
     for (Index i = chunkBegin[size_t(t)]; i < chunkBegin[size_t(t) + 1]; ++i) {
       row.clear();
       search.query(i, row);
-      std::sort(row.begin(), row.end(), [](const auto& a, const auto& b) { return a.j < b.j; });
       nl.offset[size_t(i) + 1] = Index(row.size());
-      for (const auto& c : row) buf.push_back(c.j);
+      // Row sorted by j: insertion sort of the indices alone. The cloud is in cell order and the cells are
+      // scanned in order, so a row comes out nearly sorted and this is close to one pass.
+      const size_t first = buf.size();
+      for (const auto& c : row) {
+        size_t k = buf.size();
+        buf.push_back(c.j);
+        for (; k > first && buf[k - 1] > c.j; --k) buf[k] = buf[k - 1];
+        buf[k] = c.j;
+      }
     }
   }
   for (Index i = 0; i < n; ++i) nl.offset[size_t(i) + 1] += nl.offset[size_t(i)];
