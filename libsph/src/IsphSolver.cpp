@@ -440,9 +440,10 @@ template <int D> StepInfo IsphSolver<D>::step() {
   im.pressureGuess = scatter(pn, im.order);
   info.timings.ppeSolve = since(t);
 
-  // 6. projection and move
+  // 6. projection and move (grad p is kept for the shifting's Taylor correction: p does not change in between)
+  std::array<Eigen::VectorXd, D> gp;
   for (int d = 0; d < D; ++d) {
-    const Eigen::VectorXd g = grad.apply(d, p);
+    const Eigen::VectorXd& g = gp[size_t(d)] = grad.apply(d, p);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
       if (fluid[size_t(i)]) us(i, d) -= dt / rho * g[i];
@@ -460,8 +461,6 @@ template <int D> StepInfo IsphSolver<D>::step() {
     std::vector<Eigen::VectorXd> gu(size_t(D * D));
     for (int a = 0; a < D; ++a)
       for (int c = 0; c < D; ++c) gu[size_t(a * D + c)] = grad.apply(c, u.col(a)); // d u_a / d x_c
-    std::array<Eigen::VectorXd, D> gp;
-    for (int c = 0; c < D; ++c) gp[size_t(c)] = grad.apply(c, p);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       if (!fluid[size_t(i)]) continue;
