@@ -34,14 +34,15 @@ CellListSearch<D>::CellListSearch(const ParticleCloud<D>& cloud, const Box<D>& b
   }
   SPH_CHECK(total < (Index(1) << 31), "cell grid too large (" << total << " cells for support radius " << radius << ")");
   std::vector<int> cellId(static_cast<size_t>(n));
-  cellStart_.assign(static_cast<size_t>(total) + 1, 0);
+#pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     auto c = cellOf(cloud.x(i));
     Index id = 0;
     for (int k = D - 1; k >= 0; --k) id = id * ncell_[k] + c[k];
     cellId[size_t(i)] = int(id);
-    ++cellStart_[size_t(id) + 1];
   }
+  cellStart_.assign(static_cast<size_t>(total) + 1, 0);
+  for (Index i = 0; i < n; ++i) ++cellStart_[size_t(cellId[size_t(i)]) + 1];
   for (size_t c = 0; c < size_t(total); ++c) cellStart_[c + 1] += cellStart_[c];
   cellParticles_.resize(size_t(n));
   std::vector<Index> fill(cellStart_.begin(), cellStart_.end() - 1);

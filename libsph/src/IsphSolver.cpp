@@ -309,6 +309,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // 1. neighbours and stencils
   auto nl = buildNeighbourList<D>(X, s_.domain, {s_.kernel, h, s_.backend});
   info.neighbourCount.resize(size_t(n));
+#pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) info.neighbourCount[size_t(im.order[size_t(i)])] = int(nl.count(i));
   info.timings.neighbours = since(t);
   const Stencil lapP = impl_->ppeLaplacian->build(X, nl);

@@ -1,0 +1,42 @@
+// The two small numerical helpers of the sparse kernels: interleavedSum (sph/core/InterleavedSum.hpp) and
+// reciprocalCondition (sph/core/ReciprocalCondition.hpp).
+#include "sph/core/InterleavedSum.hpp"
+#include "sph/core/ReciprocalCondition.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <vector>
+
+namespace {
+
+TEST(InterleavedSum, IsExactOnIntegersForEveryLengthAndGroupsByResidueModFour) {
+  for (int len = 0; len <= 11; ++len) {
+    const double s = sph::interleavedSum(0, len, [](int q) { return double(q + 1); });
+    EXPECT_EQ(s, len * (len + 1) / 2.0) << len;
+  }
+  // The grouping is (s0 + s1) + (s2 + s3), s_m over q = m (mod 4), and with terms of very different size the
+  // order shows: here s0 + s1 = 1e16 + 1 and s2 + s3 = -1e16 + 1 each lose their 1 (the spacing of doubles at
+  // 1e16 is 2), so the sum is 0, where left-to-right summation gives 1.
+  const std::vector<double> v{1e16, 1.0, -1e16, 1.0};
+  const double s = sph::interleavedSum(0, 4, [&](int q) { return v[size_t(q)]; });
+  EXPECT_EQ(s, 0.0);
+  double sequential = 0;
+  for (double x : v) sequential += x;
+  EXPECT_NE(s, sequential); // control: the interleaved order is not the sequential one
+}
+
+TEST(ReciprocalCondition, IsTheExactOneNormValueAndRejectsSingularMatrices) {
+  Eigen::Matrix2d A;
+  A << 1, 2, 3, 4; // |A|_1 = 6, A^-1 = [-2 1; 1.5 -0.5], |A^-1|_1 = 3.5
+  EXPECT_NEAR(sph::reciprocalCondition(A, Eigen::PartialPivLU<Eigen::Matrix2d>(A)), 1.0 / 21.0, 1e-15);
+  const Eigen::Matrix3d D = Eigen::Vector3d(1.0, 1e-3, 2.0).asDiagonal();
+  EXPECT_NEAR(sph::reciprocalCondition(D, Eigen::PartialPivLU<Eigen::Matrix3d>(D)), 0.5e-3, 1e-18);
+  Eigen::Matrix2d S;
+  S << 1, 2, 2, 4; // singular: every caller's test rcond >= limit must fail
+  const double rs = sph::reciprocalCondition(S, Eigen::PartialPivLU<Eigen::Matrix2d>(S));
+  EXPECT_FALSE(rs >= 1e-14) << rs;
+  EXPECT_FALSE(sph::reciprocalCondition(Eigen::Matrix2d::Zero().eval(), Eigen::PartialPivLU<Eigen::Matrix2d>(Eigen::Matrix2d::Zero())) >= 1e-14);
+}
+
+} // namespace
