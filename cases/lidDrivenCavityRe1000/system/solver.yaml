@@ -1,5 +1,5 @@
 ppe:
-  tolerance: 1.0e-4   # relative PPE residual; 1e-5 and 1e-6 gave the same deviations to within 2 % at t = 25 (docs/results/performance.md, round 4) with 1.3x and 1.6x the iterations
+  tolerance: 1.0e-2   # relative PPE residual; at h/dx 1.2, 1e-4 and 1e-2 gave the same deviations at t = 50 (0.0087/0.0144 U) with 32 and 12 iterations per step (docs/results/performance.md, round 5)
   maxIterations: 2000
 shifting:
   enabled: true
