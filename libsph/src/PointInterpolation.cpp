@@ -51,7 +51,7 @@ PointInterpolation<D> buildPointInterpolation(const ParticleCloud<D>& cloud, con
           continue;
         }
         Eigen::PartialPivLU<Eigen::Matrix<double, D + 1, D + 1>> lu(M);
-        const bool mls = reciprocalCondition(M, lu) > 1e-8;
+        const bool mls = reciprocalCondition(M, smallInverse(M)) > 1e-8;
         P a = P::Zero();
         if (mls) a = lu.solve(P::Unit(0));
         row.shepard = !mls;

@@ -53,10 +53,10 @@ bool correctionMatrix(Index i, const ParticleCloud<D>& cloud, const NeighbourLis
   Mat<D> moment = Mat<D>::Zero();
   for (Index p = nl.begin(i); p < nl.end(i); ++p)
     moment.noalias() += cloud.volume[nl.neighbour[size_t(p)]] * nl.gradW(p) * nl.rij.col(p).transpose();
-  Eigen::PartialPivLU<Mat<D>> lu(moment);
-  rcond = nl.count(i) > 0 ? reciprocalCondition(moment, lu) : 0.0;
+  const Mat<D> inverse = smallInverse(moment);
+  rcond = nl.count(i) > 0 ? reciprocalCondition(moment, inverse) : 0.0;
   if (rcond > 1e-10 && std::isfinite(rcond)) {
-    L = lu.inverse();
+    L = inverse;
     return true;
   }
   L = moment.completeOrthogonalDecomposition().pseudoInverse();

@@ -1,5 +1,5 @@
 // The two small numerical helpers of the sparse kernels: interleavedSum (sph/core/InterleavedSum.hpp) and
-// reciprocalCondition (sph/core/ReciprocalCondition.hpp).
+// smallInverse and reciprocalCondition (sph/core/ReciprocalCondition.hpp).
 #include "sph/core/InterleavedSum.hpp"
 #include "sph/core/ReciprocalCondition.hpp"
 
@@ -29,14 +29,25 @@ TEST(InterleavedSum, IsExactOnIntegersForEveryLengthAndGroupsByResidueModFour) {
 TEST(ReciprocalCondition, IsTheExactOneNormValueAndRejectsSingularMatrices) {
   Eigen::Matrix2d A;
   A << 1, 2, 3, 4; // |A|_1 = 6, A^-1 = [-2 1; 1.5 -0.5], |A^-1|_1 = 3.5
-  EXPECT_NEAR(sph::reciprocalCondition(A, Eigen::PartialPivLU<Eigen::Matrix2d>(A)), 1.0 / 21.0, 1e-15);
+  EXPECT_NEAR(sph::reciprocalCondition(A, sph::smallInverse(A)), 1.0 / 21.0, 1e-15);
   const Eigen::Matrix3d D = Eigen::Vector3d(1.0, 1e-3, 2.0).asDiagonal();
-  EXPECT_NEAR(sph::reciprocalCondition(D, Eigen::PartialPivLU<Eigen::Matrix3d>(D)), 0.5e-3, 1e-18);
+  EXPECT_NEAR(sph::reciprocalCondition(D, sph::smallInverse(D)), 0.5e-3, 1e-18);
   Eigen::Matrix2d S;
   S << 1, 2, 2, 4; // singular: every caller's test rcond >= limit must fail
-  const double rs = sph::reciprocalCondition(S, Eigen::PartialPivLU<Eigen::Matrix2d>(S));
+  const double rs = sph::reciprocalCondition(S, sph::smallInverse(S));
   EXPECT_FALSE(rs >= 1e-14) << rs;
-  EXPECT_FALSE(sph::reciprocalCondition(Eigen::Matrix2d::Zero().eval(), Eigen::PartialPivLU<Eigen::Matrix2d>(Eigen::Matrix2d::Zero())) >= 1e-14);
+  EXPECT_FALSE(sph::reciprocalCondition(Eigen::Matrix2d::Zero().eval(), sph::smallInverse(Eigen::Matrix2d::Zero().eval())) >= 1e-14);
+}
+
+TEST(SmallInverse, ClosedFormUpToFourAndLuAboveBothInvert) {
+  Eigen::Matrix3d A3;
+  A3 << 4, 1, 0.5, -1, 3, 0.25, 0.5, 2, 5;
+  EXPECT_LT((sph::smallInverse(A3) * A3 - Eigen::Matrix3d::Identity()).norm(), 1e-14);
+  Eigen::Matrix<double, 6, 6> A6 = Eigen::Matrix<double, 6, 6>::Identity() * 4.0;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      if (i != j) A6(i, j) = 0.1 * (i + 1) - 0.05 * j;
+  EXPECT_LT((sph::smallInverse(A6) * A6 - Eigen::Matrix<double, 6, 6>::Identity()).norm(), 1e-14);
 }
 
 } // namespace

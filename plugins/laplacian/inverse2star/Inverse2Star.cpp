@@ -18,12 +18,12 @@ public:
                     sph::TaylorForm&, sph::RowReport& rep) const {
     const sph::Mat<D> Kbb = s.system(s.q, s.Wseed).template topLeftCorner<D, D>();
     const sph::Mat<D> Kt = Kbb.transpose();
-    Eigen::PartialPivLU<sph::Mat<D>> lu(Kt);
-    const double rc = sph::reciprocalCondition(Kt, lu);
+    const sph::Mat<D> inverse = sph::smallInverse(Kt);
+    const double rc = sph::reciprocalCondition(Kt, inverse);
     rep.condition = rc > 0 ? 1.0 / rc : 1e300;
     if (!(rc > 1e-12)) return false;
     G.setZero();
-    for (int c = 0; c < int(E.cols()); ++c) G.col(c).template head<D>() = lu.solve(sph::Vec<D>(E.col(c).template head<D>()));
+    for (int c = 0; c < int(E.cols()); ++c) G.col(c).template head<D>() = inverse * sph::Vec<D>(E.col(c).template head<D>());
     return G.allFinite();
   }
 };

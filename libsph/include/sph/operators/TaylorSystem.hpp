@@ -86,11 +86,12 @@ template <int D> struct TaylorSystem {
 // `rcond` receives it.
 template <int D, class EM>
 bool solveTransposed(const typename TaylorSystem<D>::MatM& K, const EM& E, EM& Gamma, double minRcond, double& rcond) {
-  const typename TaylorSystem<D>::MatM Kt = K.transpose();
-  Eigen::PartialPivLU<typename TaylorSystem<D>::MatM> lu(Kt);
-  rcond = reciprocalCondition(Kt, lu);
+  using MatM = typename TaylorSystem<D>::MatM;
+  const MatM Kt = K.transpose();
+  const MatM inverse = smallInverse(Kt);
+  rcond = reciprocalCondition(Kt, inverse);
   if (!(rcond >= minRcond) || !std::isfinite(rcond)) return false;
-  const EM g = lu.solve(E);
+  const EM g = inverse * E;
   if (!g.allFinite()) return false;
   Gamma = g;
   return true;
