@@ -35,7 +35,10 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const S
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
-    auto& buf = local[size_t(t)];
+    // The buffer is the thread's own object until the end: with push_back into local[t] itself, the two
+    // threads updated the end pointers of adjacent vector objects, one cache line, at every pair (false
+    // sharing: this pass ran 1.3x faster on 2 threads than on 1, against 1.65x for the second pass).
+    std::vector<int> buf;
     std::vector<PairCandidate<D>> row;
     for (Index i = chunkBegin[size_t(t)]; i < chunkBegin[size_t(t) + 1]; ++i) {
       row.clear();
@@ -51,6 +54,7 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const S
         buf[k] = c.j;
       }
     }
+    local[size_t(t)] = std::move(buf);
   }
   for (Index i = 0; i < n; ++i) nl.offset[size_t(i) + 1] += nl.offset[size_t(i)];
   const Index np = nl.offset.back();
