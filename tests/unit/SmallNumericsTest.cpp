@@ -37,9 +37,17 @@ TEST(ReciprocalCondition, IsTheExactOneNormValueAndRejectsSingularMatrices) {
   const double rs = sph::reciprocalCondition(S, sph::smallInverse(S));
   EXPECT_FALSE(rs >= 1e-14) << rs;
   EXPECT_FALSE(sph::reciprocalCondition(Eigen::Matrix2d::Zero().eval(), sph::smallInverse(Eigen::Matrix2d::Zero().eval())) >= 1e-14);
+  // A rank-1 3x3 (a mirror point with one source particle), in rounding: the plain closed-form inverse gave
+  // rcond 0.044 here (noise over noise).
+  const Eigen::Vector3d v(1.0, 0.3, -0.2);
+  const Eigen::Matrix3d R = 2.8e-8 * v * v.transpose();
+  EXPECT_LT(sph::reciprocalCondition(R, sph::smallInverse(R)), 1e-12);
+  // ...while a nearly singular but well-defined matrix keeps its exact value: diag(1, 1, 1e-12) has rcond 1e-12.
+  const Eigen::Matrix3d N = Eigen::Vector3d(1.0, 1.0, 1e-12).asDiagonal();
+  EXPECT_NEAR(sph::reciprocalCondition(N, sph::smallInverse(N)), 1e-12, 1e-24);
 }
 
-TEST(SmallInverse, ClosedFormUpToFourAndLuAboveBothInvert) {
+TEST(SmallInverse, InvertsSmallAndLargerFixedSizeMatrices) {
   Eigen::Matrix3d A3;
   A3 << 4, 1, 0.5, -1, 3, 0.25, 0.5, 2, 5;
   EXPECT_LT((sph::smallInverse(A3) * A3 - Eigen::Matrix3d::Identity()).norm(), 1e-14);
