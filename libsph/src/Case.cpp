@@ -217,7 +217,7 @@ Schema solverSchema() {
   ppe.optional("tolerance", Spec::number().greaterThan(0), 1e-8, "relative residual of the pressure solve")
       .optional("maxIterations", Spec::integer().greaterThan(0), 2000, "iteration limit of the pressure solve")
       .optional("preconditioner", Spec::oneOf(pressurePreconditionerNames()), "auto",
-                "ilu0 (zero-fill incomplete LU, set up every step), ilut (Eigen IncompleteLUT), amg (hypre "
+                "ilu0 (zero-fill incomplete LU, the cheapest set-up), ilut (Eigen IncompleteLUT), amg (hypre "
                 "BoomerAMG: flat iteration counts at large N), or auto (ilu0 up to 20000 particles in 2D and 200000 in 3D, amg above)");
   Schema shifting;
   shifting.optional("enabled", Spec::boolean(), true, "Fickian particle shifting on/off")

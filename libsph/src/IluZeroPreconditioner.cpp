@@ -13,8 +13,9 @@
 // the thread count, so results are the same for any number of threads.
 //
 // The factors keep A's sparsity pattern, so a factorisation costs about one pass over the rows' neighbour pairs
-// (a few ms at 10^4 particles, against about 100 ms for ILUT) and is redone at every step: the preconditioner
-// never goes stale while the particles move. Measured on a dumped Re = 1000 cavity PPE (11,236 rows, 234k
+// (a few ms at 10^4 particles, against about 100 ms for ILUT). Between two set-ups the solver applies the factors
+// of an earlier step's matrix: the unknowns keep their numbering (the cell order is renewed only with the
+// preconditioner), and the particles move by a fraction of dx per step. Measured on a dumped Re = 1000 cavity PPE (11,236 rows, 234k
 // entries): 32 BiCGSTAB iterations in natural order and 36 in this order, against ILUT's 14, at 0.26 ms per
 // application against ILUT's 0.68 ms. A pivot smaller than 1e-12 of its row's original diagonal is replaced by
 // that diagonal (a guard; not seen on the shipped cases).
@@ -68,7 +69,6 @@ public:
     for (int k = 0; k < 2; ++k) backward(x, z, start_[size_t(k)], start_[size_t(k) + 1]);
     return z;
   }
-  bool refreshEveryStep() const override { return true; }
   std::string name() const override { return "ilu0"; }
 
 private:
@@ -156,14 +156,6 @@ private:
       x[i] = (x[i] - s) * inversePivot_[size_t(i)];
       z[old_[size_t(i)]] = x[i];
     }
-  }
-
-  void release() override {
-    std::vector<Index>().swap(old_);
-    for (auto* v : {&row_, &col_, &diag_}) std::vector<int>().swap(*v);
-    std::vector<double>().swap(value_);
-    std::vector<double>().swap(inversePivot_);
-    std::vector<float>().swap(factor_);
   }
 
   Index n_ = 0;

@@ -384,9 +384,9 @@ template <int D> StepInfo IsphSolver<D>::step() {
   const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.fluidDiagonal};
   info.timings.ppeAssembly = since(t);
   // BiCGSTAB (sph/solver/Bicgstab.hpp) with a preconditioner (ilu0, ilut or amg, PressurePreconditioner.hpp) that is
-  // reused for several steps (ilut, amg): the particles move by a fraction of dx per step, so an earlier step's
+  // reused for several steps: the particles move by a fraction of dx per step, so an earlier step's
   // preconditioner stays a good one. It is refreshed every ppePreconditionerInterval steps, or when the
-  // iteration count doubles; one that is cheap to set up (ilu0) is set up at every step.
+  // iteration count doubles.
   // The warm start is kept in the caller's order (like the checkpointed state), and taken into cell order here.
   if (im.pressureGuess.size() != n) im.pressureGuess = Eigen::VectorXd::Zero(n);
   Eigen::VectorXd guess = im.pressureGuess;
@@ -394,6 +394,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   if (im.lastPressure.size() == n && im.lastDt > 0) // p(t+dt) ~ p + dt/dt_last (p - p_last)
     guess += (dt / im.lastDt) * (im.pressureGuess - im.lastPressure);
   guess = gather(guess, im.order);
+  if (!guess.allFinite()) guess.setZero(); // an overflowing extrapolation must not poison the solve
   Eigen::VectorXd pn = guess;
   const double bNorm = b.norm();
   if (!std::isfinite(bNorm)) { // a non-finite right-hand side (a blown-up predictor) is a failed solve, not a zero one
@@ -406,7 +407,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
     };
     bool fresh = false;
     const bool scheduled = im.preconditionerAge >= s_.ppePreconditionerInterval;
-    if (scheduled || im.preconditioner->refreshEveryStep()) { // the schedule also renews the cell order (step 0)
+    if (scheduled) { // the schedule also renews the cell order (step 0)
       im.preconditioner->compute(sys.A);
       if (scheduled) im.preconditionerAge = 0;
       fresh = true;
@@ -421,7 +422,6 @@ template <int D> StepInfo IsphSolver<D>::step() {
       iters += r.second;
       fresh = true;
     }
-    if (im.preconditioner->refreshEveryStep()) im.preconditioner->release();
     if (fresh) im.preconditionerIterations = iters;
     ++im.preconditionerAge;
     info.ppeIterations = iters;

@@ -73,7 +73,6 @@ TEST(PressurePreconditioner, IluZeroIsTheExactLuWithoutFillAndApproximateWithFil
   Eigen::VectorXd x(n);
   for (int i = 0; i < n; ++i) x[i] = std::sin(0.3 * i) + 0.1 * i;
   auto ilu = makePressurePreconditioner("ilu0", 0);
-  EXPECT_TRUE(ilu->refreshEveryStep());
   ilu->compute(T);
   EXPECT_LT((ilu->apply(T * x) - x).norm(), 1e-6 * x.norm());
   const PpeMatrix A = poisson2d(12); // control: 2D elimination fills in, so ILU(0) is not exact

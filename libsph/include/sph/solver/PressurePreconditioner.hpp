@@ -4,8 +4,10 @@
 //   ilu0  incomplete LU with zero fill (IluZeroPreconditioner.cpp), rows in the order D0, D1, S: the two halves of
 //         the cell-ordered rows minus S, the band of rows coupling them. D0 and D1 are factorised and solved by
 //         one thread each, S serially after them; the order does not depend on the thread count. Its factors keep
-//         A's pattern, so it is set up again at every step (a few ms at 10^4 unknowns) and is never stale. More
-//         iterations than ilut, but each is much cheaper.
+//         A's pattern; a set-up costs a few ms at 10^4 unknowns. Like the others it is reused for several steps
+//         (IsphSolver: every ppePreconditionerInterval steps, or when the iterations double); on the Re = 1000
+//         cavity that took 13.6 instead of 11.2 iterations per step and 0.83-0.88 of the PPE time of a set-up at
+//         every step (to t = 1, 2 threads, alternating runs). More iterations than ilut, but each is much cheaper.
 //   ilut  Eigen::IncompleteLUT (drop tolerance 1e-4, fill factor 3, Eigen's AMD reordering). Fewer iterations
 //         than ilu0, but a factorisation costs ~100 ms at 10^4 unknowns, so it is reused for several steps and
 //         goes stale; slower than ilu0 in every case measured, kept for comparison.
@@ -47,11 +49,6 @@ public:
   virtual void compute(const PpeMatrix& A) = 0;                          // set up on A (may be called again)
   virtual Eigen::VectorXd apply(const Eigen::VectorXd& r) const = 0;     // z ~ A^-1 r
   virtual std::string name() const = 0;
-  // true: cheap enough to set up at every step (the solver then never uses a stale one)
-  virtual bool refreshEveryStep() const { return false; }
-  // Frees the set-up; apply() needs compute() again. IsphSolver calls it after the solve for a preconditioner
-  // that is set up at every step, so that its factors do not sit in memory through the next step's build.
-  virtual void release() {}
 
   // The interface Eigen's iterative solvers call.
   Eigen::VectorXd solve(const Eigen::VectorXd& r) const { return apply(r); }
