@@ -409,7 +409,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
     const bool scheduled = im.preconditionerAge >= s_.ppePreconditionerInterval;
     if (scheduled) { // the schedule also renews the cell order (step 0)
       im.preconditioner->compute(sys.A);
-      if (scheduled) im.preconditionerAge = 0;
+      im.preconditionerAge = 0;
       fresh = true;
     }
     auto [ok, iters] = solveOnce(pn);

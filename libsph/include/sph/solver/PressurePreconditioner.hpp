@@ -6,7 +6,7 @@
 //         one thread each, S serially after them; the order does not depend on the thread count. Its factors keep
 //         A's pattern; a set-up costs a few ms at 10^4 unknowns. Like the others it is reused for several steps
 //         (IsphSolver: every ppePreconditionerInterval steps, or when the iterations double); on the Re = 1000
-//         cavity that took 13.6 instead of 11.2 iterations per step and 0.83-0.88 of the PPE time of a set-up at
+//         cavity that took 13.6 instead of 11.2 iterations per step and 0.78-0.85 of the PPE time of a set-up at
 //         every step (to t = 1, 2 threads, alternating runs). More iterations than ilut, but each is much cheaper.
 //   ilut  Eigen::IncompleteLUT (drop tolerance 1e-4, fill factor 3, Eigen's AMD reordering). Fewer iterations
 //         than ilu0, but a factorisation costs ~100 ms at 10^4 unknowns, so it is reused for several steps and
