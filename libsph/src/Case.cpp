@@ -215,7 +215,12 @@ Schema physicsSchema(int dim) {
 Schema solverSchema() {
   Schema ppe;
   ppe.optional("tolerance", Spec::number().greaterThan(0), 1e-8, "relative residual of the pressure solve")
-      .optional("maxIterations", Spec::integer().greaterThan(0), 2000, "iteration limit of the pressure solve")
+      .optional("maxIterations", Spec::integer().greaterThan(0), 2000,
+                "iteration limit of the pressure solve (gmres counts products with the matrix)")
+      .optional("solver", Spec::oneOf({"bicgstab", "gmres"}), "bicgstab",
+                "Krylov solver: bicgstab (least memory) or gmres (restarted, flexible; fewer products with the "
+                "matrix at a loose tolerance, 16 bytes per unknown and inner iteration more)")
+      .optional("restart", Spec::integer().greaterThan(0), 30, "gmres: inner iterations before a restart")
       .optional("preconditioner", Spec::oneOf(pressurePreconditionerNames()), "auto",
                 "ilu0 (zero-fill incomplete LU, the cheapest set-up), ilut (Eigen IncompleteLUT), amg (hypre "
                 "BoomerAMG: flat iteration counts at large N), or auto (ilu0 up to 20000 particles in 2D and 200000 in 3D, amg above)");
@@ -228,6 +233,9 @@ Schema solverSchema() {
   Schema s;
   s.optional("ppe", Spec::mapping(ppe), YAML::Node(YAML::NodeType::Map), "pressure Poisson equation solver")
       .optional("shifting", Spec::mapping(shifting), YAML::Node(YAML::NodeType::Map), "particle shifting")
+      .optional("projection", Spec::oneOf({"nonIncremental", "incremental"}), "nonIncremental",
+                "nonIncremental (Cummins & Rudman: the PPE solves for p) or incremental (pressure correction: the "
+                "predictor carries grad p of the last step, the PPE solves for the increment)")
       .optional("viscousNumber", Spec::number().greaterThan(0).atMost(0.5), 0.125, "dt <= viscousNumber h^2 / nu")
       .optional("reorderParticles", Spec::boolean(), true,
                 "work in cell order (memory locality, banded PPE); output stays in the original order")
@@ -558,12 +566,15 @@ void extractSolver(MapView m, SolverSettings& s) {
   s.ppeTolerance = ppe.num("tolerance", 1e-8);
   s.ppeMaxIterations = int(ppe.integer("maxIterations", 2000));
   s.ppePreconditioner = ppe.str("preconditioner", "auto");
+  s.ppeSolver = ppe.str("solver", "bicgstab");
+  s.ppeRestart = int(ppe.integer("restart", 30));
   const MapView sh = m.sub("shifting");
   s.shifting.enabled = sh.flag("enabled", true);
   s.shifting.A = sh.num("A", 2.0);
   s.shifting.R = sh.num("R", 0.2);
   s.shifting.n = sh.num("n", 4.0);
   s.shifting.maxShift = sh.num("maxShift", 0.1);
+  s.incrementalProjection = m.str("projection", "nonIncremental") == "incremental";
   s.viscousNumber = m.num("viscousNumber", 0.125);
   s.reorderParticles = m.flag("reorderParticles", true);
   s.referenceVelocity = m.num("referenceVelocity", 0.0);

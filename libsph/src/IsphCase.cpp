@@ -170,7 +170,10 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   s.ppeTolerance = c.solver.ppeTolerance;
   s.ppeMaxIterations = c.solver.ppeMaxIterations;
   s.ppePreconditioner = c.solver.ppePreconditioner;
+  s.ppeGmres = c.solver.ppeSolver == "gmres";
+  s.ppeRestart = c.solver.ppeRestart;
   s.reorderParticles = c.solver.reorderParticles;
+  s.incrementalProjection = c.solver.incrementalProjection;
   s.shifting = c.solver.shifting.enabled;
   s.shiftA = c.solver.shifting.A;
   s.shiftR = c.solver.shifting.R;

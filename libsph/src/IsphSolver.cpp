@@ -3,6 +3,7 @@
 #include "sph/core/InterleavedSum.hpp"
 #include "sph/operators/PointInterpolation.hpp"
 #include "sph/solver/Bicgstab.hpp"
+#include "sph/solver/Gmres.hpp"
 #include "sph/solver/PressurePreconditioner.hpp"
 
 #include <algorithm>
@@ -259,7 +260,8 @@ template <int D> std::vector<std::string> IsphSolver<D>::activeModules() const {
   if (!impl_->walls.empty()) m.push_back("walls(mirror ties in PPE, no-slip extension)");
   m.push_back(s_.viscosity > 0 ? "predictor(viscous: " + s_.viscousLaplacian + ")" : "predictor(inviscid)");
   if (s_.bodyForce.squaredNorm() > 0) m.push_back("bodyForce");
-  m.push_back("ppe(BiCGSTAB+" + impl_->preconditioner->name() + ")");
+  m.push_back(std::string("ppe(") + (s_.ppeGmres ? "GMRES(" + std::to_string(s_.ppeRestart) + ")" : std::string("BiCGSTAB")) + "+" +
+              impl_->preconditioner->name() + ")");
   m.push_back("projection");
   if (s_.shifting) m.push_back("shifting(Fickian, A=" + std::to_string(s_.shiftA) + ")");
   return m;
@@ -364,6 +366,16 @@ template <int D> StepInfo IsphSolver<D>::step() {
   if (s_.bodyForce.squaredNorm() > 0)
     for (Index i = 0; i < n; ++i)
       if (fluid[size_t(i)]) us.row(i) += dt * s_.bodyForce.transpose();
+  // incremental projection: the predictor carries the last pressure's gradient, the PPE solves for the increment
+  std::array<Eigen::VectorXd, D> gpOld;
+  if (s_.incrementalProjection) {
+    for (int d = 0; d < D; ++d) {
+      const Eigen::VectorXd& g = gpOld[size_t(d)] = grad.apply(d, p);
+#pragma omp parallel for schedule(static)
+      for (Index i = 0; i < n; ++i)
+        if (fluid[size_t(i)]) us(i, d) -= dt / rho * g[i];
+    }
+  }
   extend(us);
   const Eigen::VectorXd div = divergence(grad, us);
   info.timings.other += since(t);
@@ -379,11 +391,18 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // algebraic multigrid needs); wall tie rows are scaled by the mean fluid diagonal so that all rows have the
   // same magnitude.
   const PpeSystem sys = assemblePpe(lapP, fluid, walls, ties, div, rho / dt,
-                                    [&](size_t k) { return rho * s_.bodyForce.dot(X.x(walls[k]) - mirror[k]); }, X.volume);
+                                    [&](size_t k) {
+                                      double r = rho * s_.bodyForce.dot(X.x(walls[k]) - mirror[k]);
+                                      if (s_.incrementalProjection) { // the tie's residual of the last pressure
+                                        r -= p[walls[k]];
+                                        for (Index q = ties.offset[k]; q < ties.offset[k + 1]; ++q)
+                                          r += ties.weight[size_t(q)] * p[ties.source[size_t(q)]];
+                                      }
+                                      return r; }, X.volume);
   const Eigen::VectorXd& b = sys.b;
   const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.fluidDiagonal};
   info.timings.ppeAssembly = since(t);
-  // BiCGSTAB (sph/solver/Bicgstab.hpp) with a preconditioner (ilu0, ilut or amg, PressurePreconditioner.hpp) that is
+  // BiCGSTAB (sph/solver/Bicgstab.hpp) or GMRES (Gmres.hpp) with a preconditioner (ilu0, ilut or amg, PressurePreconditioner.hpp) that is
   // reused for several steps: the particles move by a fraction of dx per step, so an earlier step's
   // preconditioner stays a good one. It is refreshed every ppePreconditionerInterval steps, or when the
   // iteration count doubles.
@@ -395,6 +414,8 @@ template <int D> StepInfo IsphSolver<D>::step() {
     guess += (dt / im.lastDt) * (im.pressureGuess - im.lastPressure);
   guess = gather(guess, im.order);
   if (!guess.allFinite()) guess.setZero(); // an overflowing extrapolation must not poison the solve
+  const Eigen::VectorXd pOld = s_.incrementalProjection ? Eigen::VectorXd(p) : Eigen::VectorXd();
+  if (s_.incrementalProjection) guess -= pOld;
   Eigen::VectorXd pn = guess;
   const double bNorm = b.norm();
   if (!std::isfinite(bNorm)) { // a non-finite right-hand side (a blown-up predictor) is a failed solve, not a zero one
@@ -402,7 +423,8 @@ template <int D> StepInfo IsphSolver<D>::step() {
     info.ppeResidual = bNorm;
   } else if (bNorm > 0) {
     auto solveOnce = [&](Eigen::VectorXd& x) {
-      const BicgstabResult r = bicgstab(Ac, b, x, *im.preconditioner, s_.ppeMaxIterations, s_.ppeTolerance);
+      const BicgstabResult r = s_.ppeGmres ? gmres(Ac, b, x, *im.preconditioner, s_.ppeMaxIterations, s_.ppeTolerance, s_.ppeRestart)
+                                           : bicgstab(Ac, b, x, *im.preconditioner, s_.ppeMaxIterations, s_.ppeTolerance);
       return std::make_pair(r.converged, r.iterations);
     };
     bool fresh = false;
@@ -430,6 +452,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   } else {
     pn.setZero();
   }
+  if (s_.incrementalProjection) pn += pOld;
   double meanP = 0;
   Index nf = 0;
   for (Index i = 0; i < n; ++i)
@@ -445,9 +468,10 @@ template <int D> StepInfo IsphSolver<D>::step() {
   std::array<Eigen::VectorXd, D> gp;
   for (int d = 0; d < D; ++d) {
     const Eigen::VectorXd& g = gp[size_t(d)] = grad.apply(d, p);
+    const Eigen::VectorXd* g0 = s_.incrementalProjection ? &gpOld[size_t(d)] : nullptr;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
-      if (fluid[size_t(i)]) us(i, d) -= dt / rho * g[i];
+      if (fluid[size_t(i)]) us(i, d) -= dt / rho * (g0 ? g[i] - (*g0)[i] : g[i]);
   }
   u = us;
 #pragma omp parallel for schedule(static)

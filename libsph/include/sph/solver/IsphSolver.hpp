@@ -43,8 +43,11 @@ template <int D> struct IsphSettings {
   double ppeTolerance = 1e-8;
   int ppeMaxIterations = 2000;
   std::string ppePreconditioner = "auto"; // auto, ilut or amg (sph/solver/PressurePreconditioner.hpp)
+  bool ppeGmres = false;                  // GMRES(ppeRestart) (sph/solver/Gmres.hpp) instead of BiCGSTAB
+  int ppeRestart = 30;
   bool reorderParticles = true; // work in cell order (step 0); results are returned in the caller's order
   int ppePreconditionerInterval = 10; // steps between preconditioner refreshes (also when iterations double)
+  bool incrementalProjection = false; // pressure-correction form (see step 4-6 in the header comment)
   bool shifting = true;
   double shiftA = 2.0, shiftR = 0.2, shiftN = 4.0, maxShift = 0.1;
   Box<D> domain; // walls are the non-periodic faces of this box
