@@ -233,9 +233,6 @@ Schema solverSchema() {
   Schema s;
   s.optional("ppe", Spec::mapping(ppe), YAML::Node(YAML::NodeType::Map), "pressure Poisson equation solver")
       .optional("shifting", Spec::mapping(shifting), YAML::Node(YAML::NodeType::Map), "particle shifting")
-      .optional("projection", Spec::oneOf({"nonIncremental", "incremental"}), "nonIncremental",
-                "nonIncremental (Cummins & Rudman: the PPE solves for p) or incremental (pressure correction: the "
-                "predictor carries grad p of the last step, the PPE solves for the increment)")
       .optional("viscousNumber", Spec::number().greaterThan(0).atMost(0.5), 0.125, "dt <= viscousNumber h^2 / nu")
       .optional("reorderParticles", Spec::boolean(), true,
                 "work in cell order (memory locality, banded PPE); output stays in the original order")
@@ -244,7 +241,10 @@ Schema solverSchema() {
       .optional("steadyStateTolerance", Spec::number().atLeast(0), 0.0,
                 "stop when the relative kinetic-energy change over one writeInterval is below this (0 = off)")
       .optional("maxSpeedFactor", Spec::number().greaterThan(1), 100.0,
-                "health guard: stop if max |u| exceeds this factor times the reference velocity");
+                "health guard: stop if max |u| exceeds this factor times the reference velocity")
+      .optional("projection", Spec::oneOf({"nonIncremental", "incremental"}), "nonIncremental",
+                "nonIncremental (Cummins & Rudman: the PPE solves for p) or incremental (pressure correction: the "
+                "predictor carries grad p of the last step, the PPE solves for the increment)");
   return s;
 }
 
