@@ -47,6 +47,11 @@ CellListSearch<D>::CellListSearch(const ParticleCloud<D>& cloud, const Box<D>& b
   cellParticles_.resize(size_t(n));
   std::vector<Index> fill(cellStart_.begin(), cellStart_.end() - 1);
   for (Index i = 0; i < n; ++i) cellParticles_[size_t(fill[size_t(cellId[size_t(i)])]++)] = int(i);
+  cellPositions_.resize(size_t(n) * D);
+#pragma omp parallel for schedule(static)
+  for (Index p = 0; p < n; ++p)
+    for (int k = 0; k < D; ++k) cellPositions_[size_t(p) * D + size_t(k)] = cloud.position(cellParticles_[size_t(p)], k);
+  for (int k = 0; k < D; ++k) anyPeriodic_ |= box.periodic[k];
 }
 
 template <int D> Eigen::Matrix<int, D, 1> CellListSearch<D>::cellOf(const Vec<D>& x) const {
@@ -86,19 +91,34 @@ template <int D> void CellListSearch<D>::queryPoint(const Vec<D>& xi, std::vecto
     }
     nn[k] = m;
   }
-  std::array<int, D> idx{};
+  // Runs of consecutive x cells: [first, last] each.
+  std::array<std::array<int, 2>, 3> run{};
+  int runs = 0;
+  for (int q = 0; q < nn[0]; ++q) {
+    if (runs > 0 && nb[0][q] == run[size_t(runs - 1)][1] + 1) ++run[size_t(runs - 1)][1];
+    else run[size_t(runs++)] = {nb[0][q], nb[0][q]};
+  }
+  std::array<int, D> idx{}; // over the directions above x
   while (true) {
-    Index id = 0;
-    for (int k = D - 1; k >= 0; --k) id = id * ncell_[k] + nb[k][idx[k]];
-    for (Index p = cellStart_[size_t(id)]; p < cellStart_[size_t(id) + 1]; ++p) {
-      const int j = cellParticles_[size_t(p)];
-      if (j == i) continue;
-      const Vec<D> d = minimumImage<D>(xi, cloud_.x(j), box_);
-      if (d.squaredNorm() < radius2_) out.push_back({j, d});
+    Index base = 0;
+    for (int k = D - 1; k >= 1; --k) base = base * ncell_[k] + nb[k][idx[k]];
+    base *= ncell_[0];
+    for (int q = 0; q < runs; ++q) {
+      const Index end = cellStart_[size_t(base + run[size_t(q)][1]) + 1];
+      for (Index p = cellStart_[size_t(base + run[size_t(q)][0])]; p < end; ++p) {
+        const double* xj = &cellPositions_[size_t(p) * D];
+        Vec<D> d;
+        for (int k = 0; k < D; ++k) d[k] = xj[k] - xi[k];
+        if (anyPeriodic_) d = minimumImage<D>(xi, Eigen::Map<const Vec<D>>(xj), box_);
+        if (d.squaredNorm() < radius2_) {
+          const int j = cellParticles_[size_t(p)];
+          if (j != i) out.push_back({j, d});
+        }
+      }
     }
-    int k = 0;
+    int k = 1;
     while (k < D && ++idx[k] == nn[k]) idx[k++] = 0;
-    if (k == D) break;
+    if (k >= D) break;
   }
 }
 

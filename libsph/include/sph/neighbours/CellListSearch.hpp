@@ -1,5 +1,8 @@
 // Cell-linked-list neighbour search: particles binned into cubic cells of side >= support radius, each
 // particle scans the 3^D surrounding cells (wrapped in periodic directions). O(N) build and query.
+// The positions are copied in cell order, so a scan streams through contiguous memory; the cells of a row in x
+// are consecutive there, and a scan reads each run of them as one range (3 ranges in 2D instead of 9 cells).
+// Candidates come out in the order of the cell-by-cell scan (x fastest), as before the copy.
 #pragma once
 #include "sph/neighbours/NeighbourList.hpp"
 
@@ -23,6 +26,8 @@ private:
   Vec<D> cellSize_;
   std::vector<Index> cellStart_; // CSR over cells
   std::vector<int> cellParticles_;
+  std::vector<double> cellPositions_; // D per particle, in cellParticles_ order
+  bool anyPeriodic_ = false;
 };
 
 } // namespace sph
