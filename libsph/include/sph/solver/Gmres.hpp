@@ -48,15 +48,29 @@ inline std::vector<double> projections(const std::vector<Eigen::VectorXd>& V, in
     for (size_t c = 0; c < stride; ++c) h[c] += partial[size_t(b) * stride + c];
   return h;
 }
-// w -= sum_{c < count} h[c] V[c]; returns |w|^2 of the result (blocked).
+// w -= sum_{c < count} h[c] V[c]; returns |w|^2 of the result. Block by block (one axpy per basis vector on a
+// block that stays in L1), the squares summed per block and the blocks in order, as bicgstab_detail sums.
 inline double subtractProjections(const std::vector<Eigen::VectorXd>& V, const std::vector<double>& h, int count,
                                   Eigen::VectorXd& w) {
-  return bicgstab_detail::blockedSum(w.size(), [&](Index k) {
-    double x = w[k];
-    for (int c = 0; c < count; ++c) x -= h[size_t(c)] * V[size_t(c)][k];
-    w[k] = x;
-    return x * x;
-  });
+  using bicgstab_detail::kBlock;
+  const Index n = w.size(), blocks = (n + kBlock - 1) / kBlock;
+  std::vector<double> partial(size_t(blocks), 0.0);
+#pragma omp parallel for schedule(static)
+  for (Index b = 0; b < blocks; ++b) {
+    const Index begin = b * kBlock, end = std::min(n, begin + kBlock);
+    double* x = w.data();
+    for (int c = 0; c < count; ++c) {
+      const double* v = V[size_t(c)].data();
+      const double a = h[size_t(c)];
+      for (Index k = begin; k < end; ++k) x[k] -= a * v[k];
+    }
+    double s = 0;
+    for (Index k = begin; k < end; ++k) s += x[k] * x[k];
+    partial[size_t(b)] = s;
+  }
+  double total = 0;
+  for (double s : partial) total += s;
+  return total;
 }
 } // namespace gmres_detail
 
