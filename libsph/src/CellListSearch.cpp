@@ -26,10 +26,10 @@ CellListSearch<D>::CellListSearch(const ParticleCloud<D>& cloud, const Box<D>& b
   origin_ = lo;
   Index total = 1;
   for (int k = 0; k < D; ++k) {
-    const double L = std::max(hi[k] - lo[k], radius);
-    ncell_[k] = std::max(1, int(std::floor(L / radius)));
+    const double side = radius / kReach, L = std::max(hi[k] - lo[k], side);
+    ncell_[k] = std::max(1, int(std::floor(L / side)));
     if (box.periodic[k]) cellSize_[k] = L / ncell_[k];
-    else { ncell_[k] += 1; cellSize_[k] = radius; } // one spare cell for the upper edge
+    else { ncell_[k] += 1; cellSize_[k] = side; } // one spare cell for the upper edge
     total *= ncell_[k];
   }
   SPH_CHECK(total < (Index(1) << 31), "cell grid too large (" << total << " cells for support radius " << radius << ")");
@@ -77,11 +77,11 @@ template <int D> void CellListSearch<D>::query(Index i, std::vector<PairCandidat
 template <int D> void CellListSearch<D>::queryPoint(const Vec<D>& xi, std::vector<PairCandidate<D>>& out, Index i) const {
   const auto c = cellOf(xi);
   // Neighbouring cell coordinates per direction, wrapped and de-duplicated.
-  std::array<std::array<int, 3>, D> nb{};
+  std::array<std::array<int, 2 * kReach + 1>, D> nb{};
   std::array<int, D> nn{};
   for (int k = 0; k < D; ++k) {
     int m = 0;
-    for (int o = -1; o <= 1; ++o) {
+    for (int o = -kReach; o <= kReach; ++o) {
       int ck = c[k] + o;
       if (box_.periodic[k]) ck = (ck % ncell_[k] + ncell_[k]) % ncell_[k];
       else if (ck < 0 || ck >= ncell_[k]) continue;
@@ -92,7 +92,7 @@ template <int D> void CellListSearch<D>::queryPoint(const Vec<D>& xi, std::vecto
     nn[k] = m;
   }
   // Runs of consecutive x cells: [first, last] each.
-  std::array<std::array<int, 2>, 3> run{};
+  std::array<std::array<int, 2>, 2 * kReach + 1> run{};
   int runs = 0;
   for (int q = 0; q < nn[0]; ++q) {
     if (runs > 0 && nb[0][q] == run[size_t(runs - 1)][1] + 1) ++run[size_t(runs - 1)][1];

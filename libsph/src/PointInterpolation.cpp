@@ -5,6 +5,8 @@
 
 #include <Eigen/LU>
 
+#include <algorithm>
+
 namespace sph {
 
 template <int D>
@@ -33,6 +35,8 @@ PointInterpolation<D> buildPointInterpolation(const ParticleCloud<D>& cloud, con
         cand.clear();
         basis.clear();
         search.queryPoint(points[r], cand);
+        // by source index: the weights' bits do not depend on the order the search visits its cells in
+        std::sort(cand.begin(), cand.end(), [](const auto& a, const auto& b) { return a.j < b.j; });
         Eigen::Matrix<double, D + 1, D + 1> M = Eigen::Matrix<double, D + 1, D + 1>::Zero();
         double sum = 0;
         for (const auto& c : cand) {

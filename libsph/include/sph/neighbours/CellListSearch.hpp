@@ -17,6 +17,7 @@ public:
   void queryPoint(const Vec<D>& x, std::vector<PairCandidate<D>>& out, Index exclude = -1) const;
 
 private:
+  static constexpr int kReach = 2; // cells of side radius / kReach, scanned kReach cells each way
   Eigen::Matrix<int, D, 1> cellOf(const Vec<D>& x) const;
   const ParticleCloud<D>& cloud_;
   Box<D> box_;
