@@ -241,10 +241,7 @@ Schema solverSchema() {
       .optional("steadyStateTolerance", Spec::number().atLeast(0), 0.0,
                 "stop when the relative kinetic-energy change over one writeInterval is below this (0 = off)")
       .optional("maxSpeedFactor", Spec::number().greaterThan(1), 100.0,
-                "health guard: stop if max |u| exceeds this factor times the reference velocity")
-      .optional("projection", Spec::oneOf({"nonIncremental", "incremental"}), "nonIncremental",
-                "nonIncremental (Cummins & Rudman: the PPE solves for p) or incremental (pressure correction: the "
-                "predictor carries grad p of the last step, the PPE solves for the increment)");
+                "health guard: stop if max |u| exceeds this factor times the reference velocity");
   return s;
 }
 
@@ -574,7 +571,6 @@ void extractSolver(MapView m, SolverSettings& s) {
   s.shifting.R = sh.num("R", 0.2);
   s.shifting.n = sh.num("n", 4.0);
   s.shifting.maxShift = sh.num("maxShift", 0.1);
-  s.incrementalProjection = m.str("projection", "nonIncremental") == "incremental";
   s.viscousNumber = m.num("viscousNumber", 0.125);
   s.reorderParticles = m.flag("reorderParticles", true);
   s.referenceVelocity = m.num("referenceVelocity", 0.0);

@@ -173,7 +173,6 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   s.ppeGmres = c.solver.ppeSolver == "gmres";
   s.ppeRestart = c.solver.ppeRestart;
   s.reorderParticles = c.solver.reorderParticles;
-  s.incrementalProjection = c.solver.incrementalProjection;
   s.shifting = c.solver.shifting.enabled;
   s.shiftA = c.solver.shifting.A;
   s.shiftR = c.solver.shifting.R;

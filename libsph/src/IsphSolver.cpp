@@ -366,16 +366,6 @@ template <int D> StepInfo IsphSolver<D>::step() {
   if (s_.bodyForce.squaredNorm() > 0)
     for (Index i = 0; i < n; ++i)
       if (fluid[size_t(i)]) us.row(i) += dt * s_.bodyForce.transpose();
-  // incremental projection: the predictor carries the last pressure's gradient, the PPE solves for the increment
-  std::array<Eigen::VectorXd, D> gpOld;
-  if (s_.incrementalProjection) {
-    for (int d = 0; d < D; ++d) {
-      const Eigen::VectorXd& g = gpOld[size_t(d)] = grad.apply(d, p);
-#pragma omp parallel for schedule(static)
-      for (Index i = 0; i < n; ++i)
-        if (fluid[size_t(i)]) us(i, d) -= dt / rho * g[i];
-    }
-  }
   extend(us);
   const Eigen::VectorXd div = divergence(grad, us);
   info.timings.other += since(t);
@@ -391,14 +381,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // algebraic multigrid needs); wall tie rows are scaled by the mean fluid diagonal so that all rows have the
   // same magnitude.
   const PpeSystem sys = assemblePpe(lapP, fluid, walls, ties, div, rho / dt,
-                                    [&](size_t k) {
-                                      double r = rho * s_.bodyForce.dot(X.x(walls[k]) - mirror[k]);
-                                      if (s_.incrementalProjection) { // the tie's residual of the last pressure
-                                        r -= p[walls[k]];
-                                        for (Index q = ties.offset[k]; q < ties.offset[k + 1]; ++q)
-                                          r += ties.weight[size_t(q)] * p[ties.source[size_t(q)]];
-                                      }
-                                      return r; }, X.volume);
+                                    [&](size_t k) { return rho * s_.bodyForce.dot(X.x(walls[k]) - mirror[k]); }, X.volume);
   const Eigen::VectorXd& b = sys.b;
   const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.fluidDiagonal};
   info.timings.ppeAssembly = since(t);
@@ -414,8 +397,6 @@ template <int D> StepInfo IsphSolver<D>::step() {
     guess += (dt / im.lastDt) * (im.pressureGuess - im.lastPressure);
   guess = gather(guess, im.order);
   if (!guess.allFinite()) guess.setZero(); // an overflowing extrapolation must not poison the solve
-  const Eigen::VectorXd pOld = s_.incrementalProjection ? Eigen::VectorXd(p) : Eigen::VectorXd();
-  if (s_.incrementalProjection) guess -= pOld;
   Eigen::VectorXd pn = guess;
   const double bNorm = b.norm();
   if (!std::isfinite(bNorm)) { // a non-finite right-hand side (a blown-up predictor) is a failed solve, not a zero one
@@ -452,7 +433,6 @@ template <int D> StepInfo IsphSolver<D>::step() {
   } else {
     pn.setZero();
   }
-  if (s_.incrementalProjection) pn += pOld;
   double meanP = 0;
   Index nf = 0;
   for (Index i = 0; i < n; ++i)
@@ -468,10 +448,9 @@ template <int D> StepInfo IsphSolver<D>::step() {
   std::array<Eigen::VectorXd, D> gp;
   for (int d = 0; d < D; ++d) {
     const Eigen::VectorXd& g = gp[size_t(d)] = grad.apply(d, p);
-    const Eigen::VectorXd* g0 = s_.incrementalProjection ? &gpOld[size_t(d)] : nullptr;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
-      if (fluid[size_t(i)]) us(i, d) -= dt / rho * (g0 ? g[i] - (*g0)[i] : g[i]);
+      if (fluid[size_t(i)]) us(i, d) -= dt / rho * g[i];
   }
   u = us;
 #pragma omp parallel for schedule(static)

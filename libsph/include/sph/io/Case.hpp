@@ -156,7 +156,6 @@ struct SolverSettings {
   int ppeRestart = 30;                // gmres restart length
   bool reorderParticles = true;
   ShiftingSettings shifting;
-  bool incrementalProjection = false;  // projection: incremental (pressure correction) or nonIncremental
   double viscousNumber = 0.125;        // dt <= viscousNumber h^2 / nu
   double referenceVelocity = 0.0;      // velocity scale for dt before the flow develops (0: from walls)
   double steadyStateTolerance = 0.0;   // stop when |KE - KE_prev| / KE over one writeInterval < this (0 = off)

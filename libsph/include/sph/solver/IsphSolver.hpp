@@ -47,7 +47,6 @@ template <int D> struct IsphSettings {
   int ppeRestart = 30;
   bool reorderParticles = true; // work in cell order (step 0); results are returned in the caller's order
   int ppePreconditionerInterval = 10; // steps between preconditioner refreshes (also when iterations double)
-  bool incrementalProjection = false; // pressure-correction form (see step 4-6 in the header comment)
   bool shifting = true;
   double shiftA = 2.0, shiftR = 0.2, shiftN = 4.0, maxShift = 0.1;
   Box<D> domain; // walls are the non-periodic faces of this box
