@@ -223,7 +223,8 @@ Schema solverSchema() {
       .optional("restart", Spec::integer().greaterThan(0), 30, "gmres: inner iterations before a restart")
       .optional("preconditioner", Spec::oneOf(pressurePreconditionerNames()), "auto",
                 "ilu0 (zero-fill incomplete LU, the cheapest set-up), ilut (Eigen IncompleteLUT), amg (hypre "
-                "BoomerAMG: flat iteration counts at large N), or auto (ilu0 up to 20000 particles in 2D and 200000 in 3D, amg above)");
+                "BoomerAMG: flat iteration counts at large N), twoLevel (ilu0 plus a coarse correction on aggregates "
+                "of ~25 rows, solved by sparse LU), or auto (ilu0 up to 20000 particles in 2D and 200000 in 3D, amg above)");
   Schema shifting;
   shifting.optional("enabled", Spec::boolean(), true, "Fickian particle shifting on/off")
       .optional("A", Spec::number().greaterThan(0), 2.0, "diffusion coefficient D = A h |u| dt")

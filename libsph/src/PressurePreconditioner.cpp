@@ -7,7 +7,7 @@
 namespace sph {
 
 const std::vector<std::string>& pressurePreconditionerNames() {
-  static const std::vector<std::string> names{"auto", "ilu0", "ilut", "amg"};
+  static const std::vector<std::string> names{"auto", "ilu0", "ilut", "amg", "twoLevel"};
   return names;
 }
 
@@ -23,6 +23,7 @@ std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::st
   if (resolved == "ilut") return makeIlutPreconditioner();
   if (resolved == "ilu0") return makeIluZeroPreconditioner();
   if (resolved == "amg") return makeBoomerAmgPreconditioner();
+  if (resolved == "twoLevel") return makeTwoLevelPreconditioner();
   throw UserError("unknown pressure preconditioner '" + name + "'", "valid: " + yaml::joinNames(pressurePreconditionerNames()));
 }
 

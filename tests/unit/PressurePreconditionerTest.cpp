@@ -1,6 +1,7 @@
-// Pressure preconditioners (ilu0, ilut, amg, auto): each makes BiCGSTAB converge on a 2D Poisson matrix (5-point,
-// Dirichlet, positive diagonal as IsphSolver assembles it) in far fewer iterations than no preconditioner,
-// amg's count stays nearly flat under refinement while ilut's grows, ILU(0) is the exact LU where LU has no fill
+// Pressure preconditioners (ilu0, ilut, amg, twoLevel, auto): each makes BiCGSTAB converge on a 2D Poisson matrix
+// (5-point, Dirichlet, positive diagonal as IsphSolver assembles it) in far fewer iterations than no preconditioner,
+// amg's count stays nearly flat under refinement while ilut's grows, twoLevel's coarse correction makes its count
+// grow more slowly than that of ilu0 alone (and it keeps converging on the singular Neumann matrix the PPE is), ILU(0) is the exact LU where LU has no fill
 // (two decoupled non-symmetric tridiagonal blocks) and only approximate where it has (the 2D matrix, the
 // control), and "auto" picks by size.
 #include "sph/solver/PressurePreconditioner.hpp"
@@ -42,7 +43,8 @@ TEST(PressurePreconditioner, EachConvergesMuchFasterThanNone) {
   const int plain = iterationsWith(none, 64);
   // ILU(0) improves the 5-point Poisson condition number only by a constant factor (measured: 41 vs 85
   // iterations at 64 x 64); ILUT and AMG by much more.
-  for (const auto& [name, factor] : {std::pair{"ilu0", 1.5}, std::pair{"ilut", 3.0}, std::pair{"amg", 3.0}}) {
+  for (const auto& [name, factor] :
+       {std::pair{"ilu0", 1.5}, std::pair{"ilut", 3.0}, std::pair{"amg", 3.0}, std::pair{"twoLevel", 2.0}}) {
     auto pre = makePressurePreconditioner(name, 0);
     EXPECT_EQ(pre->name(), name);
     EXPECT_LT(factor * iterationsWith(*pre, 64), plain) << name << " vs " << plain << " unpreconditioned";
@@ -55,6 +57,39 @@ TEST(PressurePreconditioner, AmgIterationsStayNearlyFlatUnderRefinement) {
   const int ilutCoarse = iterationsWith(*ilut, 32), ilutFine = iterationsWith(*ilut, 128);
   EXPECT_LE(amgFine, amgCoarse + 3) << amgCoarse << " -> " << amgFine;
   EXPECT_GE(ilutFine, 2 * ilutCoarse) << ilutCoarse << " -> " << ilutFine; // control: ilut grows ~ with m
+}
+
+TEST(PressurePreconditioner, TwoLevelGrowsMoreSlowlyThanIluZeroUnderRefinement) {
+  auto two = makePressurePreconditioner("twoLevel", 0), ilu = makePressurePreconditioner("ilu0", 0);
+  const int twoCoarse = iterationsWith(*two, 32), twoFine = iterationsWith(*two, 128);
+  const int iluCoarse = iterationsWith(*ilu, 32), iluFine = iterationsWith(*ilu, 128);
+  // measured: twoLevel 18 -> 22, ilu0 25 -> 77
+  EXPECT_LT(twoFine, iluFine);
+  EXPECT_LT(double(twoFine) / twoCoarse, 0.75 * double(iluFine) / iluCoarse)
+      << "twoLevel " << twoCoarse << " -> " << twoFine << ", ilu0 " << iluCoarse << " -> " << iluFine;
+}
+
+TEST(PressurePreconditioner, TwoLevelConvergesOnTheSingularNeumannMatrix) {
+  // Rows summing to zero, as the PPE's: constants are the null space, and so they are of the coarse matrix (which
+  // the preconditioner pins; without that its factorisation fails). The right-hand side is made compatible.
+  PpeMatrix A = poisson2d(48);
+  for (Index i = 0; i < A.rows(); ++i) {
+    double off = 0;
+    for (PpeMatrix::InnerIterator it(A, i); it; ++it)
+      if (it.col() != i) off += it.value();
+    A.coeffRef(i, i) = -off;
+  }
+  Eigen::VectorXd b(A.rows());
+  for (Index k = 0; k < b.size(); ++k) b[k] = std::sin(0.37 * double(k));
+  b.array() -= b.mean();
+  auto two = makePressurePreconditioner("twoLevel", 0);
+  two->compute(A);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
+  Eigen::Index iters = 2000;
+  double tol = 1e-8;
+  Eigen::internal::bicgstab(A, b, x, *two, iters, tol);
+  EXPECT_LT((A * x - b).norm() / b.norm(), 1e-7) << iters << " iterations";
+  EXPECT_TRUE(x.allFinite());
 }
 
 TEST(PressurePreconditioner, IluZeroIsTheExactLuWithoutFillAndApproximateWithFill) {

@@ -16,6 +16,10 @@
 //         is what the solve needs at 10^5..10^6 particles. It is set up on A with its diagonal scaled by
 //         (1 + min(1e-4, 1/N)): the PPE matrix is singular (constants are its null space, closed by the zero-mean rank-one
 //         term outside the matrix), and the coarsest-level direct solve of a singular matrix returns garbage.
+//   twoLevel  ilu0 plus an additive coarse correction P A_c^-1 P^T on plain aggregates (TwoLevelPreconditioner.cpp):
+//         the smooth error ILU(0) reduces slowly is solved on ~N/25 unknowns by sparse LU. Re = 1000 cavity, GMRES at
+//         1e-2: 11.9 products per step against 16.7, 0.61-0.68 of ilu0's PPE time. Not chosen by auto: its coarse
+//         problem grows with N, and at 10^6 amg is the method that scales.
 //
 //   auto  ilu0 up to kAutoAmgAbove unknowns in 2D (kAutoAmgAbove3D in 3D), amg above. Measured (December 15, quiet machine, default OpenMP wait
 //         policy; sphBench --only isph --ppe ilut,ilu0,amg, periodic Taylor-Green, one step, 1 / 2 threads, ilu0
@@ -65,5 +69,6 @@ std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::st
 std::unique_ptr<PressurePreconditioner> makeIlutPreconditioner();
 std::unique_ptr<PressurePreconditioner> makeIluZeroPreconditioner();
 std::unique_ptr<PressurePreconditioner> makeBoomerAmgPreconditioner();
+std::unique_ptr<PressurePreconditioner> makeTwoLevelPreconditioner();
 
 } // namespace sph
