@@ -6,3 +6,4 @@ endTime: 50
 cfl: 0.2
 writeInterval: 1
 writeFields: [velocity, pressure, shift]
+checkpoint: {interval: 5}   # a run stopped by the health guard can go on from the last one (--restart)

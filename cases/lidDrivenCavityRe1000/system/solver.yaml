@@ -1,7 +1,7 @@
 ppe:
   tolerance: 1.0e-2   # relative PPE residual; at h/dx 1.2, 1e-4 and 1e-2 gave the same deviations at t = 50 (0.0087/0.0144 U) with 32 and 12 iterations per step (docs/results/performance.md, round 5)
   maxIterations: 2000
-  solver: gmres       # at 1e-2, 16.9 products with A per step against BiCGSTAB's 14.3 iterations (28.5 products); 0.71-0.89 of its PPE time (docs/results/performance.md, round 6)
+  solver: gmres       # 16.7 products with A per step against BiCGSTAB's 14.3 iterations (28.5 products), 0.71-0.91 of its PPE time; preconditioner: twoLevel took 12.0 but two of three runs stopped at the downstream lid corner (docs/results/performance.md, round 6)
 shifting:
   enabled: true
   A: 2.0
