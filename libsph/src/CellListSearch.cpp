@@ -106,10 +106,8 @@ template <int D> void CellListSearch<D>::queryPoint(const Vec<D>& xi, std::vecto
     for (int q = 0; q < runs; ++q) {
       const Index end = cellStart_[size_t(base + run[size_t(q)][1]) + 1];
       for (Index p = cellStart_[size_t(base + run[size_t(q)][0])]; p < end; ++p) {
-        const double* xj = &cellPositions_[size_t(p) * D];
-        Vec<D> d;
-        for (int k = 0; k < D; ++k) d[k] = xj[k] - xi[k];
-        if (anyPeriodic_) d = minimumImage<D>(xi, Eigen::Map<const Vec<D>>(xj), box_);
+        const Eigen::Map<const Vec<D>> xj(&cellPositions_[size_t(p) * D]);
+        const Vec<D> d = anyPeriodic_ ? minimumImage<D>(xi, xj, box_) : Vec<D>(xj - xi);
         if (d.squaredNorm() < radius2_) {
           const int j = cellParticles_[size_t(p)];
           if (j != i) out.push_back({j, d});

@@ -1,8 +1,9 @@
-// Cell-linked-list neighbour search: particles binned into cubic cells of side >= support radius, each
-// particle scans the 3^D surrounding cells (wrapped in periodic directions). O(N) build and query.
+// Cell-linked-list neighbour search: particles binned into cubic cells of side >= support radius / kReach (2),
+// each particle scans the (2 kReach + 1)^D surrounding cells (wrapped in periodic directions), about 36 dx^2 of
+// candidates at h/dx 1.2 in 2D instead of 52 with cells of one support radius. O(N) build and query.
 // The positions are copied in cell order, so a scan streams through contiguous memory; the cells of a row in x
-// are consecutive there, and a scan reads each run of them as one range (3 ranges in 2D instead of 9 cells).
-// Candidates come out in the order of the cell-by-cell scan (x fastest), as before the copy.
+// are consecutive there, and a scan reads each run of them as one range (5 ranges in 2D instead of 25 cells).
+// Candidates come out in the order of the cell-by-cell scan (x fastest).
 #pragma once
 #include "sph/neighbours/NeighbourList.hpp"
 
