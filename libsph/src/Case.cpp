@@ -235,6 +235,10 @@ Schema solverSchema() {
   s.optional("ppe", Spec::mapping(ppe), YAML::Node(YAML::NodeType::Map), "pressure Poisson equation solver")
       .optional("shifting", Spec::mapping(shifting), YAML::Node(YAML::NodeType::Map), "particle shifting")
       .optional("viscousNumber", Spec::number().greaterThan(0).atMost(0.5), 0.125, "dt <= viscousNumber h^2 / nu")
+      .optional("projectionTheta", Spec::number().atLeast(0.5).atMost(1), 1.0,
+                "the PPE makes u^n + theta (u^n+1 - u^n) divergence-free and the particles move with that velocity; "
+                "1 is the classical projection (first order, damps the flow by ~ (dt/2) |grad p|^2), 0.5 conserves "
+                "energy but leaves divergence errors undamped")
       .optional("reorderParticles", Spec::boolean(), true,
                 "work in cell order (memory locality, banded PPE); output stays in the original order")
       .optional("referenceVelocity", Spec::number().atLeast(0), 0.0,
@@ -573,6 +577,7 @@ void extractSolver(MapView m, SolverSettings& s) {
   s.shifting.n = sh.num("n", 4.0);
   s.shifting.maxShift = sh.num("maxShift", 0.1);
   s.viscousNumber = m.num("viscousNumber", 0.125);
+  s.projectionTheta = m.num("projectionTheta", 1.0);
   s.reorderParticles = m.flag("reorderParticles", true);
   s.referenceVelocity = m.num("referenceVelocity", 0.0);
   s.steadyStateTolerance = m.num("steadyStateTolerance", 0.0);

@@ -179,6 +179,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   s.shiftN = c.solver.shifting.n;
   s.maxShift = c.solver.shifting.maxShift;
   s.viscousNumber = c.solver.viscousNumber;
+  s.projectionTheta = c.solver.projectionTheta;
   s.referenceVelocity = c.solver.referenceVelocity > 0 ? c.solver.referenceVelocity : wallSpeed;
   s.domain = domainBox<D>(c);
   const double Uref = s.referenceVelocity;

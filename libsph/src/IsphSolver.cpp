@@ -367,7 +367,11 @@ template <int D> StepInfo IsphSolver<D>::step() {
     for (Index i = 0; i < n; ++i)
       if (fluid[size_t(i)]) us.row(i) += dt * s_.bodyForce.transpose();
   extend(us);
-  const Eigen::VectorXd div = divergence(grad, us);
+  // theta projection (step 5-6): the PPE makes w = u^n + theta (u^n+1 - u^n) divergence-free
+  const double theta = s_.projectionTheta;
+  typename ParticleCloud<D>::VectorField un;
+  if (theta != 1.0) un = u;
+  const Eigen::VectorXd div = theta == 1.0 ? divergence(grad, us) : divergence(grad, u + theta * (us - u));
   info.timings.other += since(t);
 
   // 5. PPE: fluid rows from the Laplacian stencil, wall rows tie p_w to the mirror-point interpolation.
@@ -380,7 +384,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // ties into Robin conditions at fine resolution.) Fluid rows hold -Laplacian (positive diagonal, the sign
   // algebraic multigrid needs); wall tie rows are scaled by the mean fluid diagonal so that all rows have the
   // same magnitude.
-  const PpeSystem sys = assemblePpe(lapP, fluid, walls, ties, div, rho / dt,
+  const PpeSystem sys = assemblePpe(lapP, fluid, walls, ties, div, rho / (theta * dt),
                                     [&](size_t k) { return rho * s_.bodyForce.dot(X.x(walls[k]) - mirror[k]); }, X.volume);
   const Eigen::VectorXd& b = sys.b;
   const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.fluidDiagonal};
@@ -453,9 +457,15 @@ template <int D> StepInfo IsphSolver<D>::step() {
       if (fluid[size_t(i)]) us(i, d) -= dt / rho * g[i];
   }
   u = us;
+  if (theta == 1.0) {
 #pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i)
-    if (fluid[size_t(i)]) X.position.row(i) += dt * u.row(i);
+    for (Index i = 0; i < n; ++i)
+      if (fluid[size_t(i)]) X.position.row(i) += dt * u.row(i);
+  } else { // move with the divergence-free w
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+      if (fluid[size_t(i)]) X.position.row(i) += dt * ((1 - theta) * un.row(i) + theta * u.row(i));
+  }
   info.timings.other += since(t);
 
   // 7. shifting (concentration gradient on this step's neighbour list), with the Taylor correction of u and p

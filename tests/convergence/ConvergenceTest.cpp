@@ -1,4 +1,4 @@
-// Convergence claims of every registered Laplacian and Hessian model, and the seed's qualitative findings.
+// Convergence claims of every registered gradient, Laplacian and Hessian model, and the seed's qualitative findings.
 //
 // Study: sph::runStudy (AccuracyStudy.hpp), 2D, phi = sin(pi x) sin(pi y) on [0,2]^2, Wendland C2, h = 1.3 dx,
 // truncated cloud, region "interior" (farther than three support radii from the edge), n = 40, 80, 160.
@@ -105,16 +105,16 @@ std::string describe(const Series& s) {
   return ::testing::AssertionSuccess() << "every quantity reaches order " << claimed << "\n" << describe(s);
 }
 
-std::vector<std::string> secondDerivativeModels() {
+std::vector<std::string> claimedModels() {
   std::vector<std::string> v;
-  for (auto k : {OperatorKind::Laplacian, OperatorKind::Hessian})
+  for (auto k : {OperatorKind::Gradient, OperatorKind::Laplacian, OperatorKind::Hessian})
     for (const auto* e : registry().list(k)) v.push_back(e->info.name);
   return v;
 }
 
 std::vector<std::string> modelsWithRegime(Regime r) {
   std::vector<std::string> v;
-  for (const auto& m : secondDerivativeModels())
+  for (const auto& m : claimedModels())
     if (registry().find(m).info.regime == r) v.push_back(m);
   return v;
 }
@@ -137,7 +137,7 @@ TEST_P(ConvergenceClaim, InteriorRateReachesClaimedOrder) {
       EXPECT_TRUE(reachesOrder(study(info.name, kDisorder, seed), info.order))
           << info.name << ", eps = " << kDisorder << ", seed " << seed;
 }
-INSTANTIATE_TEST_SUITE_P(AllModels, ConvergenceClaim, ::testing::ValuesIn(secondDerivativeModels()), paramName);
+INSTANTIATE_TEST_SUITE_P(AllModels, ConvergenceClaim, ::testing::ValuesIn(claimedModels()), paramName);
 
 // --- negative controls: the rate check can fail ------------------------------------------------------------
 
@@ -148,6 +148,15 @@ TEST(ConvergenceNegativeControl, NormalFailsAFirstOrderClaim) {
     EXPECT_FALSE(reachesOrder(s, 1.0)) << "NORMAL, eps = " << eps << "\n" << describe(s);
     EXPECT_LT(finestRate(s.rmse.at("laplacian")), 1.0);
   }
+}
+
+// The linear-exact corrected gradient is first order under disorder, so it must fail the quadratic-exact
+// gradient's claim there: the gradient rate check can fail too.
+TEST(ConvergenceNegativeControl, CorrectedGradientFailsTheQuadraticClaimUnderDisorder) {
+  const double claimed = registry().find("QUADRATIC_GRADIENT").info.order;
+  const Series s = study("CORRECTED_GRADIENT", kDisorder);
+  EXPECT_FALSE(reachesOrder(s, claimed)) << describe(s);
+  for (const auto& [q, e] : s.rmse) EXPECT_LT(finestRate(e), 1.5) << q << "\n" << describe(s);
 }
 
 // A model that claims convergence on regular lattices only must not meet it under disorder (else it should

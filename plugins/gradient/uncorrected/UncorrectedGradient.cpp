@@ -1,8 +1,10 @@
 // UNCORRECTED_GRADIENT: the plain SPH difference gradient (Monaghan 1992).
 //
 //   <grad phi>_i = sum_j V_j (phi_j - phi_i) grad w_ij
-// Exact for constants; exact for linear fields only on symmetric full-support lattices (sum V grad w (x) r = I),
-// so it claims convergence on regular clouds only.
+// Exact for constants only. Even on a regular lattice its moment sum_j V_j grad w_ij (x) r_ij is not I at a
+// fixed h/dx (Wendland C2, h = 1.3 dx: a relative error of ~1.3 % that does not shrink with dx; the generic
+// convergence test measured interior RMSE 0.058 / 0.045 / 0.042 at n = 40 / 80 / 160, rate 0.09), so it claims
+// no convergence regime.
 #include "sph/operators/LocalStencilModel.hpp"
 #include "sph/plugin/PluginApi.hpp"
 
@@ -31,5 +33,5 @@ public:
 SPH_PLUGIN(UncorrectedGradient)
 void sph_register_UncorrectedGradient(sph::Registry& r) {
   r.add(sph::makeEntry<UncorrectedGradient>({"UNCORRECTED_GRADIENT", "plain SPH gradient sum_j V_j phi_ij grad w_ij",
-                                             sph::OperatorKind::Gradient, {"1"}, sph::Regime::Regular, 2.0, {}}));
+                                             sph::OperatorKind::Gradient, {"1"}, sph::Regime::None, 0.0, {}}));
 }

@@ -157,6 +157,7 @@ struct SolverSettings {
   bool reorderParticles = true;
   ShiftingSettings shifting;
   double viscousNumber = 0.125;        // dt <= viscousNumber h^2 / nu
+  double projectionTheta = 1.0;        // the PPE makes u^n + theta (u^n+1 - u^n) divergence-free (IsphSolver.hpp)
   double referenceVelocity = 0.0;      // velocity scale for dt before the flow develops (0: from walls)
   double steadyStateTolerance = 0.0;   // stop when |KE - KE_prev| / KE over one writeInterval < this (0 = off)
   double maxSpeedFactor = 100.0;       // health guard: stop if max |u| > factor * referenceVelocity

@@ -12,13 +12,18 @@
 //   3. no-slip extension: u_w = 2 U_w - u(m(w)) (U_w the wall's velocity), so the velocity field extended into
 //      the wall is antisymmetric about it and takes the wall value on the wall
 //   4. predictor   u*_i = u_i + dt (nu lap u_i + g)                                  (fluid rows)
-//   5. PPE         sum_k a_ik (p_k - p_i) = (rho/dt) div u*_i                          (fluid rows; a = PPE stencil)
+//   5. PPE         sum_k a_ik (p_k - p_i) = rho/(theta dt) div w*_i,  w* = u + theta (u* - u)  (fluid rows;
+//                  a = PPE stencil; theta = projectionTheta, 1 by default, so that w* = u*)
 //                  p_w - sum_k psi_wk p_k = rho g . (x_w - m(w))                        (wall rows: dp/dn = rho g.n)
 //      assembled in one sparse matrix, solved by BiCGSTAB + ILUT or AMG (refreshed every few steps) from the previous
 //      pressure. Rows sum to zero, so the constant is the null space: the zero-mean constraint closes the system
 //      as a rank-one term (A + 1 w^T) p = b (w = fluid volume fractions), which spreads the incompatibility of
 //      the non-symmetric system uniformly, like a Lagrange multiplier.
-//   6. projection  u_i = u*_i - (dt/rho) grad p_i ;  move x_i += dt u_i
+//   6. projection  u_i = u*_i - (dt/rho) grad p_i ;  move x_i += dt w_i,  w = (1 - theta) u^n + theta u
+//      w is the divergence-free velocity. theta = 1 is the classical first-order projection: u^n+1 is the
+//      orthogonal projection of u*, which takes (dt^2/2) |grad p|^2 of kinetic energy per step (25 % of nu in
+//      Taylor-Green at Re = 1000, cfl 0.2). theta -> 1/2 makes the pressure's work vanish (Crank-Nicolson-like)
+//      but the divergence of u^n+1, -(1 - theta)/theta that of u^n, is then no longer damped.
 //   7. shifting    dr_i = -D grad C_i, grad C_i = sum_j V_j [1 + R (w_ij/W(dx))^n] grad w_ij, D = A h |u_i| dt,
 //                  |dr_i| <= maxShift dx; then u_i += dr_i . grad u_i, p_i += dr_i . grad p_i
 // Step modules that a case does not need (shifting off, no body force, no viscosity) are not run.
@@ -39,6 +44,7 @@ template <int D> struct IsphSettings {
   NeighbourBackend backend = NeighbourBackend::CellList;
   std::string ppeLaplacian = "FULL_INVERSE2", viscousLaplacian = "FULL_INVERSE2", gradient = "CORRECTED_GRADIENT";
   ParameterSet ppeParameters, viscousParameters;
+  double projectionTheta = 1.0; // step 5-6: theta of the projection
   double cfl = 0.2, viscousNumber = 0.125, dtMax = 1e300, dtFixed = 0.0, referenceVelocity = 0.0;
   double ppeTolerance = 1e-8;
   int ppeMaxIterations = 2000;
