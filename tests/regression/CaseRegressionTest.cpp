@@ -4,7 +4,8 @@
 // `sphRun -case DIR` (loadCase + runIsphCase), and checks the figures the case README promises:
 //  - lid-driven cavity Re = 100, 50 x 50: centreline deviation from Ghia et al. (1982);
 //  - Poiseuille flow: steady profile against the analytic parabola (< 1 % of the maximum velocity);
-//  - Taylor-Green vortices: kinetic-energy decay rate against exp(-16 pi^2 nu t) (< 1 %).
+//  - Taylor-Green vortices: kinetic-energy decay rate against exp(-16 pi^2 nu t) (< 1 %), and at Re = 1000 the
+//    damping of the classical projection against the theta projection.
 #include "sph/io/Case.hpp"
 #include "sph/solver/IsphCase.hpp"
 
@@ -18,6 +19,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -68,10 +70,10 @@ TEST(Regression, PoiseuilleProfileWithinOnePercent) {
   EXPECT_LT(d.max, 0.01);
 }
 
-TEST(Regression, TaylorGreenDecayRateWithinOnePercent) {
-  const auto dir = freshCopy("taylorGreen");
-  runCase(dir);
-  // least-squares slope of log(KE) against t over the whole run
+namespace {
+// Least-squares slope of log(KE) against t over every step of a run, divided by the exact -16 pi^2 nu, minus 1:
+// the numerical dissipation in units of nu.
+double decayRateExcess(const fs::path& dir, double nu) {
   double st = 0, sl = 0, stt = 0, stl = 0;
   int n = 0;
   for (const auto& row : test::readStepLog(dir / "postProcessing/log.csv")) {
@@ -80,8 +82,37 @@ TEST(Regression, TaylorGreenDecayRateWithinOnePercent) {
     ++n;
   }
   const double slope = (n * stl - st * sl) / (n * stt - st * st);
-  const double exact = -16 * std::numbers::pi * std::numbers::pi * 0.01;
-  std::cout << "Taylor-Green: decay rate " << -slope << ", exact " << -exact << ", error "
-            << 100 * std::abs(slope / exact - 1) << " %\n";
-  EXPECT_LT(std::abs(slope / exact - 1), 0.01);
+  const double exact = -16 * std::numbers::pi * std::numbers::pi * nu;
+  std::cout << dir.filename().string() << ": decay rate " << -slope << ", exact " << -exact << ", excess "
+            << 100 * (slope / exact - 1) << " %\n";
+  return slope / exact - 1;
+}
+} // namespace
+
+TEST(Regression, TaylorGreenDecayRateWithinOnePercent) {
+  const auto dir = freshCopy("taylorGreen");
+  runCase(dir);
+  EXPECT_LT(std::abs(decayRateExcess(dir, 0.01)), 0.01);
+}
+
+// Taylor-Green at Re = 1000 on 50 x 50 particles (h = 1.2 dx) to t = 0.5: the classical projection (theta = 1) damps the
+// vortices by about (dt/2) |grad p|^2 per unit time; theta = 0.55 takes most of that away (docs/results/
+// stability.md, 11). Measured: excess decay 62.3 % at theta 1 and 12.5 % at theta 0.55 (20.9 % at h = 1.3 dx).
+TEST(Regression, TaylorGreenRe1000ThetaProjectionRemovesMostOfTheDamping) {
+  std::map<std::string, double> excess;
+  for (const std::string theta : {"1", "0.55"}) {
+    test::CaseOverrides o;
+    o["system/controlDict.yaml"]["endTime"] = "endTime: 0.5";
+    o["system/controlDict.yaml"]["writeInterval"] = "writeInterval: 0.5";
+    o["constant/physics.yaml"]["viscosity"] = "viscosity: 0.001";
+    o["constant/geometry.yaml"]["spacing"] = "spacing: 0.02";
+    o["system/schemes.yaml"]["hOverDx"] = "hOverDx: 1.2"; // the Re = 1000 cavity's
+    o["system/solver.yaml"]["referenceVelocity"] = "referenceVelocity: 1\nprojectionTheta: " + theta;
+    const auto dir = test::caseCopy("taylorGreen", "regression/taylorGreenRe1000_theta" + theta, o);
+    runCase(dir);
+    excess[theta] = decayRateExcess(dir, 0.001);
+  }
+  EXPECT_GT(excess["1"], 0.4);  // the negative control: the damping is there to be removed
+  EXPECT_LT(excess["0.55"], 0.15);
+  EXPECT_GT(excess["0.55"], 0.0);
 }
