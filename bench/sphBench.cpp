@@ -6,7 +6,7 @@
 // Items (each timed as the best, i.e. minimum, of --repeat runs with omp_set_num_threads(T) per thread count T):
 //   neighbours  buildNeighbourList, cellList and kdTree, on a cell-centred lattice with +-0.2 dx disorder,
 //               h = 1.3 dx, Wendland C2
-//   stencils    Operator::build of NORMAL, PART_INVERSE2, FULL_INVERSE2, FULL_INVERSE2_HESSIAN, CORRECTED_GRADIENT
+//   stencils    Operator::build of NORMAL, PART_INVERSE2, FULL_INVERSE2, FULL_INVERSE2_HESSIAN, CORRECTED_GRADIENT, QUADRATIC_GRADIENT
 //   stream      STREAM-like triad a = b + s c over three arrays whose total size is >= 4 x the last-level cache
 //   apply       Stencil::apply of the FULL_INVERSE2 Laplacian (one component): time, bandwidth, fraction of triad
 //   isph        IsphSolver<D>::step() on a periodic Taylor-Green box (3D: the same field, w = 0) (mean over --isph-steps after one warm-up)
@@ -361,7 +361,7 @@ template <int D> void benchNeighbours(const Options& o, double size, Results& re
 }
 
 const std::vector<std::string> kStencilModels{"NORMAL", "PART_INVERSE2", "FULL_INVERSE2", "FULL_INVERSE2_HESSIAN",
-                                              "CORRECTED_GRADIENT"};
+                                              "CORRECTED_GRADIENT", "QUADRATIC_GRADIENT"};
 
 template <int D> void benchStencils(const Options& o, const Registry& reg, double size, Results& res) {
   const auto L = disorderedLattice<D>(size);

@@ -16,11 +16,10 @@
 // Ill-conditioned rows (fewer than m neighbours, or all of them on a conic: a cloud edge, a near-collinear
 // set) have a nearly singular M. When its reciprocal condition estimate is below 1/conditionLimit the row falls
 // back to the corrected gradient (linear-exact) and is counted as a fallback row.
+#include "sph/core/ReciprocalCondition.hpp"
 #include "sph/operators/CorrectionMatrix.hpp"
 #include "sph/operators/LocalStencilModel.hpp"
 #include "sph/plugin/PluginApi.hpp"
-
-#include <Eigen/Dense>
 
 namespace {
 
@@ -57,10 +56,10 @@ public:
       }
       M.noalias() += (c.volume[nl.neighbour[size_t(p)]] * nl.w[p]) * P * P.transpose();
     }
-    const Eigen::LDLT<MatM> ldlt(M);
-    const double rcond = count >= m ? ldlt.rcond() : 0.0;
+    const MatM inverse = sph::smallInverse(M); // exact 1-norm rcond (sph/core/ReciprocalCondition.hpp)
+    const double rcond = count >= m ? sph::reciprocalCondition(M, inverse) : 0.0;
     rep.condition = rcond > 0 ? 1.0 / rcond : 1e300;
-    if (ldlt.info() != Eigen::Success || !(rcond >= minRcond_)) {
+    if (!(rcond >= minRcond_)) {
       rep.illConditioned = rep.fallback = true;
       sph::Mat<D> L;
       double rc = 0;
@@ -72,11 +71,11 @@ public:
       }
       return;
     }
-    // only the first D rows of M^-1 are needed: G = (M^-1)_{0..D-1, :} = solve(M, E)^T, M symmetric
-    const Eigen::Matrix<double, m, D> G = ldlt.solve(Eigen::Matrix<double, m, D>::Identity());
+    // only the first D rows of M^-1 are needed
+    const Eigen::Matrix<double, D, m> G = inverse.template topRows<D>();
     for (sph::Index k = 0; k < count; ++k) {
       const sph::Index p = nl.begin(i) + k;
-      const sph::Vec<D> s = G.transpose() * ws.basis[size_t(k)];
+      const sph::Vec<D> s = G * ws.basis[size_t(k)];
       const double scale = c.volume[nl.neighbour[size_t(p)]] * nl.w[p] / h;
       for (int d = 0; d < D; ++d) out(d, k) = scale * s[d];
     }
