@@ -46,7 +46,7 @@ template <class T> std::vector<T> parseNumbers(const std::string& opt, const std
 
 const char* kUsage =
     "usage: sphVerify [options]\n"
-    "  --models all|A,B,..   Laplacian/Hessian models (default all registered)\n"
+    "  --models all|A,B,..   Laplacian/Hessian models (default all registered); gradient models by name\n"
     "  --n 20,40,80,160      particles per direction (dx = 2/n)\n"
     "  --eps 0,0.2           disorder amplitudes (fraction of dx)\n"
     "  --seeds 1             random seeds\n"
@@ -106,9 +106,9 @@ int main(int argc, char** argv) {
     } else {
       for (const auto& m : splitList(opt["--models"])) {
         const auto& e = reg.find(m);
-        if (e.info.kind != OperatorKind::Laplacian && e.info.kind != OperatorKind::Hessian)
-          throw UserError("model '" + m + "' is a " + toString(e.info.kind) + " model",
-                          "sphVerify studies laplacian and hessian models: " + reg.validNames(OperatorKind::Laplacian));
+        if (e.info.kind == OperatorKind::Interpolation)
+          throw UserError("model '" + m + "' is an interpolation model",
+                          "sphVerify studies gradient (by name), laplacian and hessian models: " + reg.validNames(OperatorKind::Laplacian));
         models.push_back(&e);
       }
     }
