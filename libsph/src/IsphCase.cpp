@@ -172,6 +172,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   s.ppePreconditioner = c.solver.ppePreconditioner;
   s.ppeGmres = c.solver.ppeSolver == "gmres";
   s.ppeRestart = c.solver.ppeRestart;
+  s.ppeExtrapolateGuess = c.solver.ppeWarmStart == "extrapolated";
   s.reorderParticles = c.solver.reorderParticles;
   s.shifting = c.solver.shifting.enabled;
   s.shiftA = c.solver.shifting.A;

@@ -396,8 +396,11 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // The warm start is kept in the caller's order (like the checkpointed state), and taken into cell order here.
   if (im.pressureGuess.size() != n) im.pressureGuess = Eigen::VectorXd::Zero(n);
   Eigen::VectorXd guess = im.pressureGuess;
-  // linear extrapolation in time: measured 6 % fewer iterations on the Re = 100 cavity (12.3 -> 11.5 per step)
-  if (im.lastPressure.size() == n && im.lastDt > 0) // p(t+dt) ~ p + dt/dt_last (p - p_last)
+  // linear extrapolation in time (ppe.warmStart: extrapolated): measured 6 % fewer iterations on the Re = 100
+  // cavity (12.3 -> 11.5 per step), but 40 % more products on the Re = 1000 cavity (restart segment t = 45-45.5,
+  // GMRES 1e-2: 16.0 against 11.4 at theta 1, 22.3 against 13.2 at theta 0.6), whose pressure is noisier from
+  // step to step
+  if (s_.ppeExtrapolateGuess && im.lastPressure.size() == n && im.lastDt > 0) // p(t+dt) ~ p + dt/dt_last (p - p_last)
     guess += (dt / im.lastDt) * (im.pressureGuess - im.lastPressure);
   guess = gather(guess, im.order);
   if (!guess.allFinite()) guess.setZero(); // an overflowing extrapolation must not poison the solve

@@ -116,3 +116,26 @@ TEST(Regression, TaylorGreenRe1000ThetaProjectionRemovesMostOfTheDamping) {
   EXPECT_LT(excess["0.55"], 0.15);
   EXPECT_GT(excess["0.55"], 0.0);
 }
+
+// ppe.warmStart: the Taylor-Green pressure decays smoothly (p ~ exp(-32 pi^2 nu t)), so the linear extrapolation
+// of the last two pressures must start the solve closer than the previous pressure does. Measured (50 x 50, 40
+// steps, tolerance 1e-8, BiCGSTAB): 19.4 iterations per step extrapolated, 22.5 from the previous pressure.
+TEST(Regression, TaylorGreenExtrapolatedWarmStartSavesIterations) {
+  std::map<std::string, double> iterations;
+  for (const std::string warm : {"extrapolated", "previous"}) {
+    test::CaseOverrides o;
+    o["system/controlDict.yaml"]["endTime"] = "endTime: 0.2";
+    o["system/controlDict.yaml"]["writeInterval"] = "writeInterval: 0.2";
+    o["constant/geometry.yaml"]["spacing"] = "spacing: 0.02";
+    o["system/solver.yaml"]["ppe"] = "ppe: {tolerance: 1.0e-8, warmStart: " + warm + "}";
+    const auto dir = test::caseCopy("taylorGreen", "regression/taylorGreen_warmStart_" + warm, o);
+    runCase(dir);
+    double sum = 0;
+    int n = 0;
+    for (const auto& row : test::readStepLog(dir / "postProcessing/log.csv"))
+      if (row.step > 2) { sum += row.ppeIterations; ++n; } // both start from zero, then from one pressure
+    iterations[warm] = sum / std::max(n, 1);
+    std::cout << warm << ": " << iterations[warm] << " iterations per step over " << n << " steps\n";
+  }
+  EXPECT_LT(iterations["extrapolated"], 0.95 * iterations["previous"]);
+}
