@@ -18,8 +18,9 @@ inline CaseOverrides re10000Overrides(double endTime) {
           {"system/solver.yaml", {{"steadyStateTolerance", "steadyStateTolerance: 0"}}},
           {"system/controlDict.yaml",
            {{"endTime", "endTime: " + t},
-            {"writeInterval", "writeInterval: " + std::to_string(std::min(endTime, 5.0)) +
-                                  "\ncheckpoint: {interval: " + std::to_string(std::min(endTime, 5.0)) + ", keep: 2}"}}}};
+            {"writeInterval", "writeInterval: " + std::to_string(std::min(endTime, 5.0))},
+            // the shipped case has a checkpoint line of its own: replaced, not repeated (a duplicate key is an error)
+            {"checkpoint", "checkpoint: {interval: " + std::to_string(std::min(endTime, 5.0)) + ", keep: 2}"}}}};
 }
 
 inline void dropSampleLines(const std::filesystem::path& dir) { std::filesystem::remove(dir / "system/sample.yaml"); }

@@ -1,9 +1,12 @@
 ppe:
   tolerance: 1.0e-2   # relative PPE residual; at h/dx 1.2, 1e-4 and 1e-2 gave the same deviations at t = 50 (0.0087/0.0144 U) with 32 and 12 iterations per step (docs/results/performance.md, round 5)
   maxIterations: 2000
-  solver: gmres       # 16.7 products with A per step against BiCGSTAB's 14.3 iterations (28.5 products), 0.71-0.91 of its PPE time; preconditioner: twoLevel took 12.0 but two of three runs stopped at the downstream lid corner (docs/results/performance.md, round 6)
+  warmStart: previous # the extrapolated guess cost 40 % more products here (16.0 against 11.4 per step on a restart segment)
+  solver: gmres       # 14.65 products with A per step; BiCGSTAB took 14.3 iterations (28.5 products) in the fifth session, and GMRES 0.71-0.91 of its PPE time; twoLevel took 12.2 products but was barely faster (docs/results/performance.md, rounds 6 and 7)
 shifting:
   enabled: true
   A: 2.0
+  maxShift: 0.2       # dx per step; 0.1 let a particle run into the wall at the downstream lid corner faster than the shifting pushed it back (docs/results/stability.md, 10)
 referenceVelocity: 100
 steadyStateTolerance: 1.0e-5   # relative kinetic-energy change over one write interval (1e-4 stopped runs at t = 39-40, with the deviation still falling)
+projectionTheta: 0.6           # theta projection: with QUADRATIC_GRADIENT, u / v RMS 0.0074 / 0.0126 U at theta 1, 0.0063 / 0.0123 at 0.6 (docs/results/stability.md, 11)
