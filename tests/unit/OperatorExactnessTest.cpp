@@ -142,3 +142,35 @@ TEST(OperatorExactness, DivergenceOfLinearFieldIsExact) {
   EXPECT_LT(worstCorrected, 1e-10);
   EXPECT_GT(worstPlain, 1e-3);
 }
+
+// QUADRATIC_GRADIENT needs 5 neighbours in general position (2D). On a 3 x 3 lattice with a support of 1.5 dx
+// the corners have 3 neighbours and the edge midpoints 5 on two lattice lines (where d^2 = d, so the fit is
+// singular): every row but the centre's falls back to CORRECTED_GRADIENT, is counted, and stays exact for a
+// linear field; the centre (8 neighbours) is exact for a quadratic.
+TEST(OperatorExactness, QuadraticGradientFallsBackWhereTheFitIsSingular) {
+  auto cloud = makeCubeLattice<2>(0.0, 3, 1.0);
+  Box<2> box;
+  auto nl = buildNeighbourList<2>(cloud, box, {KernelType::WendlandC2, 0.75, NeighbourBackend::CellList});
+  const Stencil s = registry().make<2>("QUADRATIC_GRADIENT", OperatorKind::Gradient)->build(cloud, nl);
+  Index centre = -1, fewer = 0;
+  for (Index i = 0; i < cloud.size(); ++i) {
+    if (nl.count(i) == 8) centre = i;
+    if (nl.count(i) < 8) ++fewer;
+  }
+  ASSERT_GE(centre, 0);
+  EXPECT_EQ(s.stats.fallbackRows, fewer);
+  Eigen::VectorXd lin(cloud.size()), quad(cloud.size());
+  for (Index i = 0; i < cloud.size(); ++i) {
+    const Vec<2> x = cloud.x(i);
+    lin[i] = 2.0 * x[0] - 3.0 * x[1] + 1.0;
+    quad[i] = x[0] * x[0] + x[0] * x[1] - 2.0 * x[1] * x[1];
+  }
+  const Eigen::VectorXd gx = s.apply(0, lin), gy = s.apply(1, lin);
+  for (Index i = 0; i < cloud.size(); ++i) {
+    EXPECT_NEAR(gx[i], 2.0, 1e-12) << "row " << i;
+    EXPECT_NEAR(gy[i], -3.0, 1e-12) << "row " << i;
+  }
+  const Vec<2> c = cloud.x(centre);
+  EXPECT_NEAR(s.apply(0, quad)[centre], 2 * c[0] + c[1], 1e-12);
+  EXPECT_NEAR(s.apply(1, quad)[centre], c[0] - 4 * c[1], 1e-12);
+}
