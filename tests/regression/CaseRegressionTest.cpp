@@ -87,6 +87,14 @@ double decayRateExcess(const fs::path& dir, double nu) {
             << 100 * (slope / exact - 1) << " %\n";
   return slope / exact - 1;
 }
+// The shipped Taylor-Green case at 50 x 50 particles, run to endTime with one write at the end.
+test::CaseOverrides coarseTaylorGreen(const std::string& endTime) {
+  test::CaseOverrides o;
+  o["system/controlDict.yaml"]["endTime"] = "endTime: " + endTime;
+  o["system/controlDict.yaml"]["writeInterval"] = "writeInterval: " + endTime;
+  o["constant/geometry.yaml"]["spacing"] = "spacing: 0.02";
+  return o;
+}
 } // namespace
 
 TEST(Regression, TaylorGreenDecayRateWithinOnePercent) {
@@ -101,11 +109,8 @@ TEST(Regression, TaylorGreenDecayRateWithinOnePercent) {
 TEST(Regression, TaylorGreenRe1000ThetaProjectionRemovesMostOfTheDamping) {
   std::map<std::string, double> excess;
   for (const std::string theta : {"1", "0.55"}) {
-    test::CaseOverrides o;
-    o["system/controlDict.yaml"]["endTime"] = "endTime: 0.5";
-    o["system/controlDict.yaml"]["writeInterval"] = "writeInterval: 0.5";
+    test::CaseOverrides o = coarseTaylorGreen("0.5");
     o["constant/physics.yaml"]["viscosity"] = "viscosity: 0.001";
-    o["constant/geometry.yaml"]["spacing"] = "spacing: 0.02";
     o["system/schemes.yaml"]["hOverDx"] = "hOverDx: 1.2"; // the Re = 1000 cavity's
     o["system/solver.yaml"]["referenceVelocity"] = "referenceVelocity: 1\nprojectionTheta: " + theta;
     const auto dir = test::caseCopy("taylorGreen", "regression/taylorGreenRe1000_theta" + theta, o);
@@ -123,10 +128,7 @@ TEST(Regression, TaylorGreenRe1000ThetaProjectionRemovesMostOfTheDamping) {
 TEST(Regression, TaylorGreenExtrapolatedWarmStartSavesIterations) {
   std::map<std::string, double> iterations;
   for (const std::string warm : {"extrapolated", "previous"}) {
-    test::CaseOverrides o;
-    o["system/controlDict.yaml"]["endTime"] = "endTime: 0.2";
-    o["system/controlDict.yaml"]["writeInterval"] = "writeInterval: 0.2";
-    o["constant/geometry.yaml"]["spacing"] = "spacing: 0.02";
+    test::CaseOverrides o = coarseTaylorGreen("0.2");
     o["system/solver.yaml"]["ppe"] = "ppe: {tolerance: 1.0e-8, warmStart: " + warm + "}";
     const auto dir = test::caseCopy("taylorGreen", "regression/taylorGreen_warmStart_" + warm, o);
     runCase(dir);
