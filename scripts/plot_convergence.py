@@ -293,6 +293,8 @@ def cheapest(study, dim, eps, region):
             t = v["build"] + v["apply"]
             if finite(v["rmse"]) and finite(t):
                 cands.append((t, m, n, v["rmse"]))
+    if not study.models(dim, "laplacian"):
+        return lines  # a study of gradient models only: no Laplacian thresholds to report
     for x in THRESHOLDS:
         ok = sorted(c for c in cands if c[3] <= x)
         where = "%dD, eps = %g, region %s" % (dim, eps, region)
