@@ -369,8 +369,6 @@ template <int D> StepInfo IsphSolver<D>::step() {
   extend(us);
   // theta projection (step 5-6): the PPE makes w = u^n + theta (u^n+1 - u^n) divergence-free
   const double theta = s_.projectionTheta;
-  typename ParticleCloud<D>::VectorField un;
-  if (theta != 1.0) un = u;
   const Eigen::VectorXd div = theta == 1.0 ? divergence(grad, us) : divergence(grad, u + theta * (us - u));
   info.timings.other += since(t);
 
@@ -459,16 +457,17 @@ template <int D> StepInfo IsphSolver<D>::step() {
     for (Index i = 0; i < n; ++i)
       if (fluid[size_t(i)]) us(i, d) -= dt / rho * g[i];
   }
-  u = us;
+  // u still holds u^n here (no copy needed): move with us = u^n+1, or with the divergence-free w for theta < 1
   if (theta == 1.0) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
-      if (fluid[size_t(i)]) X.position.row(i) += dt * u.row(i);
-  } else { // move with the divergence-free w
+      if (fluid[size_t(i)]) X.position.row(i) += dt * us.row(i);
+  } else {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
-      if (fluid[size_t(i)]) X.position.row(i) += dt * ((1 - theta) * un.row(i) + theta * u.row(i));
+      if (fluid[size_t(i)]) X.position.row(i) += dt * ((1 - theta) * u.row(i) + theta * us.row(i));
   }
+  u = us;
   info.timings.other += since(t);
 
   // 7. shifting (concentration gradient on this step's neighbour list), with the Taylor correction of u and p

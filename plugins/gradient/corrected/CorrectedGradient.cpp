@@ -19,15 +19,9 @@ public:
 
   void row(sph::Index i, const sph::ParticleCloud<D>& c, const sph::NeighbourList<D>& nl, Workspace&,
            sph::StencilRow& out, sph::RowReport& rep) const {
-    sph::Mat<D> L;
     double rcond = 0;
-    rep.illConditioned = !sph::correctionMatrix<D>(i, c, nl, L, rcond);
+    rep.illConditioned = !sph::correctedGradientRow<D>(i, c, nl, out, rcond);
     rep.condition = rcond > 0 ? 1.0 / rcond : 1e300;
-    for (sph::Index k = 0; k < out.size(); ++k) {
-      const sph::Index p = nl.begin(i) + k;
-      const sph::Vec<D> g = c.volume[nl.neighbour[size_t(p)]] * (L * nl.gradW(p));
-      for (int d = 0; d < D; ++d) out(d, k) = g[d];
-    }
   }
 };
 

@@ -61,14 +61,8 @@ public:
     rep.condition = rcond > 0 ? 1.0 / rcond : 1e300;
     if (!(rcond >= minRcond_)) {
       rep.illConditioned = rep.fallback = true;
-      sph::Mat<D> L;
       double rc = 0;
-      sph::correctionMatrix<D>(i, c, nl, L, rc);
-      for (sph::Index k = 0; k < count; ++k) {
-        const sph::Index p = nl.begin(i) + k;
-        const sph::Vec<D> g = c.volume[nl.neighbour[size_t(p)]] * (L * nl.gradW(p));
-        for (int d = 0; d < D; ++d) out(d, k) = g[d];
-      }
+      sph::correctedGradientRow<D>(i, c, nl, out, rc);
       return;
     }
     // only the first D rows of M^-1 are needed

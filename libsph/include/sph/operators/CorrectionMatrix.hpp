@@ -11,4 +11,19 @@ namespace sph {
 template <int D>
 bool correctionMatrix(Index i, const ParticleCloud<D>& cloud, const NeighbourList<D>& nl, Mat<D>& L, double& rcond);
 
+// Row i of the corrected gradient, out(d, k) = V_j (L_i grad w_ij)_d for the row's k-th pair (j its neighbour):
+// CORRECTED_GRADIENT's row, and the fallback of models that need more neighbours (QUADRATIC_GRADIENT). Row is
+// any writable (component, pair) view with size(), e.g. sph::StencilRow. Returns what correctionMatrix returns.
+template <int D, class Row>
+bool correctedGradientRow(Index i, const ParticleCloud<D>& cloud, const NeighbourList<D>& nl, Row& out, double& rcond) {
+  Mat<D> L;
+  const bool ok = correctionMatrix<D>(i, cloud, nl, L, rcond);
+  for (Index k = 0; k < out.size(); ++k) {
+    const Index p = nl.begin(i) + k;
+    const Vec<D> g = cloud.volume[nl.neighbour[size_t(p)]] * (L * nl.gradW(p));
+    for (int d = 0; d < D; ++d) out(d, k) = g[d];
+  }
+  return ok;
+}
+
 } // namespace sph
