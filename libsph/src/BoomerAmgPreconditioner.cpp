@@ -4,9 +4,11 @@
 // hypre is an MPI library; libsph runs it on MPI_COMM_SELF. MPI is initialised on first use when the host
 // program has not done so, and finalised at exit.
 #include "sph/solver/PressurePreconditioner.hpp"
+#include "sph/core/Error.hpp"
 
 #include <HYPRE.h>
 #include <HYPRE_parcsr_ls.h>
+#include <_hypre_parcsr_ls.h>
 #include <_hypre_parcsr_mv.h>
 #include <mpi.h>
 
@@ -35,6 +37,42 @@ void ensureMpiAndHypre() {
   });
 }
 
+// The PPE matrix in hypre's own storage: one serial ParCSR matrix (no off-processor block) filled in place, with
+// the diagonal first in every row, as hypre's smoothers expect, and the other entries in column order; this is
+// the layout HYPRE_IJMatrixAssemble makes from the same rows. Through the IJ interface the set-up step held four
+// copies of the matrix at once (the PPE's, a column and value copy for HYPRE_IJMatrixSetValues, hypre's auxiliary
+// rows and the assembled matrix): 0.5 kB per particle more at the step's peak (valgrind massif, sphBench isph 1e5).
+//
+// Diagonal shift: the singular PPE matrix would break the coarsest-level solve. Its size follows the smallest
+// non-zero eigenvalue of the PPE relative to its diagonal, ~ 1/N: a fixed 1e-4 gave 6, 7.3 and 23 iterations at
+// N = 1e4, 1e5, 1e6 (sphBench isph), because it distorts the smoothest modes at large N.
+hypre_ParCSRMatrix* copyToParCsr(const PpeMatrix& A) {
+  const auto n = HYPRE_Int(A.rows());
+  const auto nonZeros = HYPRE_Int(A.nonZeros());
+  HYPRE_BigInt starts[2] = {0, HYPRE_BigInt(n)};
+  hypre_ParCSRMatrix* M = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, n, n, starts, starts, 0, nonZeros, 0);
+  hypre_ParCSRMatrixInitialize(M);
+  hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(M);
+  HYPRE_Int* rowStart = hypre_CSRMatrixI(diag);
+  HYPRE_Int* column = hypre_CSRMatrixJ(diag);
+  HYPRE_Real* value = hypre_CSRMatrixData(diag);
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const double* a = A.valuePtr();
+  const double shift = std::min(1e-4, 1.0 / double(std::max<HYPRE_Int>(n, 1)));
+#pragma omp parallel for schedule(static)
+  for (HYPRE_Int i = 0; i < n; ++i) {
+    HYPRE_Int q = outer[i];
+    rowStart[i] = q;
+    for (int k = outer[i]; k < outer[i + 1]; ++k) // the diagonal
+      if (inner[k] == i) { column[q] = i; value[q++] = a[k] * (1.0 + shift); }
+    for (int k = outer[i]; k < outer[i + 1]; ++k) // the rest, in column order
+      if (inner[k] != i) { column[q] = inner[k]; value[q++] = a[k]; }
+  }
+  rowStart[n] = nonZeros;
+  return M; // like the assembled IJ matrix: no communication package yet (BoomerAMG's set-up makes one)
+}
+
 class BoomerAmgPreconditioner final : public PressurePreconditioner {
 public:
   BoomerAmgPreconditioner() { ensureMpiAndHypre(); }
@@ -44,29 +82,7 @@ public:
     release();
     n_ = HYPRE_BigInt(A.rows());
     const HYPRE_BigInt last = n_ - 1;
-    HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, last, 0, last, &ij_);
-    HYPRE_IJMatrixSetObjectType(ij_, HYPRE_PARCSR);
-    const auto rowCount = static_cast<size_t>(n_), nonZeros = static_cast<size_t>(A.nonZeros());
-    std::vector<HYPRE_Int> sizes(rowCount);
-    std::vector<HYPRE_BigInt> rows(rowCount), cols(nonZeros);
-    std::vector<double> values(nonZeros);
-    // diagonal shift: the singular PPE matrix would break the coarsest-level solve. Its size follows the
-    // smallest non-zero eigenvalue of the PPE relative to its diagonal, ~ 1/N: a fixed 1e-4 gave 6, 7.3 and
-    // 23 iterations at N = 1e4, 1e5, 1e6 (sphBench isph), because it distorts the smoothest modes at large N.
-    const double shift = std::min(1e-4, 1.0 / double(std::max<HYPRE_BigInt>(n_, 1)));
-    for (HYPRE_BigInt i = 0; i < n_; ++i) {
-      rows[size_t(i)] = i;
-      sizes[size_t(i)] = HYPRE_Int(A.outerIndexPtr()[i + 1] - A.outerIndexPtr()[i]);
-      for (auto q = A.outerIndexPtr()[i]; q < A.outerIndexPtr()[i + 1]; ++q) {
-        cols[size_t(q)] = A.innerIndexPtr()[q];
-        values[size_t(q)] = A.innerIndexPtr()[q] == i ? A.valuePtr()[q] * (1.0 + shift) : A.valuePtr()[q];
-      }
-    }
-    HYPRE_IJMatrixSetRowSizes(ij_, sizes.data());
-    HYPRE_IJMatrixInitialize(ij_);
-    HYPRE_IJMatrixSetValues(ij_, HYPRE_Int(n_), sizes.data(), rows.data(), cols.data(), values.data());
-    HYPRE_IJMatrixAssemble(ij_);
-    HYPRE_IJMatrixGetObject(ij_, reinterpret_cast<void**>(&matrix_));
+    matrix_ = copyToParCsr(A);
     for (auto* v : {&rhs_, &sol_}) {
       HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, last, &v->ij);
       HYPRE_IJVectorSetObjectType(v->ij, HYPRE_PARCSR);
@@ -94,7 +110,21 @@ public:
     // from 2,175 to 2,018 B per particle) for the same step time (2.39 against 2.38 s, GMRES to 1e-8), though it
     // takes more iterations (5.8 against 4.6 per step).
     HYPRE_BoomerAMGSetAggNumLevels(amg_, 1);
-    HYPRE_BoomerAMGSetup(amg_, matrix_, rhs_.par, sol_.par);
+    HYPRE_BoomerAMGSetup(amg_, reinterpret_cast<HYPRE_ParCSRMatrix>(matrix_), rhs_.par, sol_.par);
+  }
+
+  // The finest level of the V-cycle is the matrix passed to HYPRE_BoomerAMGSolve (hypre keeps the set-up's
+  // coarse levels, interpolation and l1 row norms), so a step between set-ups hands hypre its own matrix.
+  void useMatrix(const PpeMatrix& A) override {
+    if (!amg_ || HYPRE_BigInt(A.rows()) != n_) return compute(A);
+    releaseMatrix();
+    matrix_ = copyToParCsr(A);
+  }
+  void releaseMatrix() override {
+    if (!matrix_) return;
+    hypre_ParCSRMatrixDestroy(matrix_);
+    matrix_ = nullptr;
+    if (amg_) hypre_ParAMGDataAArray(reinterpret_cast<hypre_ParAMGData*>(amg_))[0] = nullptr; // it pointed there
   }
 
   Eigen::VectorXd apply(const Eigen::VectorXd& r) const override {
@@ -102,7 +132,8 @@ public:
     double* x = hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(sol_.par)));
     std::copy(r.data(), r.data() + r.size(), b);
     std::fill(x, x + n_, 0.0);
-    HYPRE_BoomerAMGSolve(amg_, matrix_, rhs_.par, sol_.par);
+    SPH_CHECK(matrix_, "amg applied without the step's matrix (useMatrix)");
+    HYPRE_BoomerAMGSolve(amg_, reinterpret_cast<HYPRE_ParCSRMatrix>(matrix_), rhs_.par, sol_.par);
     return Eigen::Map<const Eigen::VectorXd>(x, Eigen::Index(n_));
   }
 
@@ -115,16 +146,15 @@ private:
   };
   void release() {
     if (amg_) HYPRE_BoomerAMGDestroy(amg_);
-    if (ij_) HYPRE_IJMatrixDestroy(ij_);
+    if (matrix_) hypre_ParCSRMatrixDestroy(matrix_);
     for (auto* v : {&rhs_, &sol_})
       if (v->ij) HYPRE_IJVectorDestroy(v->ij);
     amg_ = nullptr;
-    ij_ = nullptr;
+    matrix_ = nullptr;
     rhs_ = sol_ = Vector{};
   }
   HYPRE_BigInt n_ = 0;
-  HYPRE_IJMatrix ij_ = nullptr;
-  HYPRE_ParCSRMatrix matrix_ = nullptr;
+  hypre_ParCSRMatrix* matrix_ = nullptr; // the matrix of the current solves (finest level); owned
   Vector rhs_, sol_;
   HYPRE_Solver amg_ = nullptr;
 };

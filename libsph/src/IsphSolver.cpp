@@ -133,10 +133,9 @@ Eigen::VectorXd gather(const Eigen::VectorXd& v, const std::vector<Index>& order
   for (size_t k = 0; k < order.size(); ++k) out[Index(k)] = v[order[k]];
   return out;
 }
-Eigen::VectorXd scatter(const Eigen::VectorXd& v, const std::vector<Index>& order) {
-  Eigen::VectorXd out(v.size());
+void scatter(const Eigen::VectorXd& v, const std::vector<Index>& order, Eigen::VectorXd& out) { // into out's storage
+  out.resize(v.size());
   for (size_t k = 0; k < order.size(); ++k) out[order[k]] = v[Index(k)];
-  return out;
 }
 
 // Particles sorted by the cell (side h) they lie in, cells in row-major order (x fastest); ties keep their
@@ -429,6 +428,8 @@ template <int D> StepInfo IsphSolver<D>::step() {
       im.preconditioner->compute(sys.A);
       im.preconditionerAge = 0;
       fresh = true;
+    } else {
+      im.preconditioner->useMatrix(sys.A);
     }
     auto [ok, iters] = solveOnce(pn);
     if (!fresh && (!ok || iters > 2 * std::max(im.preconditionerIterations, 5))) { // stale: refresh, retry
@@ -440,6 +441,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
       iters += r.second;
       fresh = true;
     }
+    im.preconditioner->releaseMatrix();
     if (fresh) im.preconditionerIterations = iters;
     ++im.preconditionerAge;
     info.ppeIterations = iters;
@@ -454,9 +456,10 @@ template <int D> StepInfo IsphSolver<D>::step() {
     if (fluid[size_t(i)]) { meanP += pn[i]; ++nf; }
   pn.array() -= meanP / double(std::max<Index>(nf, 1));
   p = pn;
-  im.lastPressure = std::move(im.pressureGuess);
+  // the two pressures swap their storage: these long-lived vectors are not reallocated at every step
+  std::swap(im.lastPressure, im.pressureGuess);
   im.lastDt = dt;
-  im.pressureGuess = scatter(pn, im.order);
+  scatter(pn, im.order, im.pressureGuess);
   info.timings.ppeSolve = since(t);
 
   // 6. projection and move (grad p is kept for the shifting's Taylor correction: p does not change in between)

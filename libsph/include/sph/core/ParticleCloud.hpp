@@ -7,6 +7,7 @@
 #include "sph/core/Error.hpp"
 #include "sph/core/Types.hpp"
 
+#include <algorithm>
 #include <map>
 #include <string>
 #include <type_traits>
@@ -94,22 +95,28 @@ public:
 
   // Reorder the particles: particle k becomes the old particle order[k] (every field follows). order must be a
   // permutation of 0..size()-1.
+  // Every field keeps its own storage: the rows are gathered into one scratch array and copied back. A fresh
+  // array per field (as before) put these long-lived arrays at new heap addresses twice per ISPH step (into cell
+  // order and back), between the step's large short-lived arrays, and the heap grew around them
+  // (docs/results/performance.md, round 10).
   void permute(const std::vector<Index>& order) {
     SPH_CHECK(Index(order.size()) == size(), "permutation of " << order.size() << " for " << size() << " particles");
     const Index n = size();
-    auto rows = [&](const auto& a) {
-      std::decay_t<decltype(a)> b(a.rows(), a.cols());
+    std::vector<double> scratch(size_t(n) * size_t(std::max(D, 1)));
+    auto reorder = [&](auto& a) {
+      const Index c = a.cols();
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>> b(scratch.data(), n, c);
 #pragma omp parallel for schedule(static)
       for (Index k = 0; k < n; ++k) b.row(k) = a.row(order[size_t(k)]);
-      return b;
+      a = b;
     };
-    position = rows(position);
-    volume = rows(volume);
-    for (auto& [k, f] : scalars) f = rows(f);
-    for (auto& [k, f] : vectors) f = rows(f);
+    reorder(position);
+    reorder(volume);
+    for (auto& [k, f] : scalars) reorder(f);
+    for (auto& [k, f] : vectors) reorder(f);
     std::vector<int> m(static_cast<size_t>(n));
     for (Index k = 0; k < n; ++k) m[size_t(k)] = marker[size_t(order[size_t(k)])];
-    marker = std::move(m);
+    std::copy(m.begin(), m.end(), marker.begin());
   }
 
   PositionArray position;

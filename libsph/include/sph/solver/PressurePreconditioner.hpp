@@ -17,7 +17,10 @@
 //         iteration count stays nearly flat in N, which is what the solve needs at 10^5..10^6 particles. It is set
 //         up on A with its diagonal scaled by (1 + min(1e-4, 1/N)): the PPE matrix is singular (constants are its
 //         null space, closed by the zero-mean rank-one term outside the matrix), and the coarsest-level direct
-//         solve of a singular matrix returns garbage.
+//         solve of a singular matrix returns garbage. Between set-ups it smooths the finest level with the
+//         matrix of the step (useMatrix), copied into hypre for the step's solves and dropped after them: the
+//         set-up's own copy of the finest matrix, 0.25 kB per particle in 2D, is not held through the stencil
+//         builds of the next steps.
 //   twoLevel  ilu0 plus an additive coarse correction P A_c^-1 P^T on plain aggregates (TwoLevelPreconditioner.cpp):
 //         the smooth error ILU(0) reduces slowly is solved on ~N/25 unknowns by sparse LU. Re = 1000 cavity, GMRES at
 //         1e-2: 11.9 products per step against 16.7, 0.61-0.68 of ilu0's PPE time. Not chosen by auto: its coarse
@@ -55,6 +58,11 @@ public:
   virtual void compute(const PpeMatrix& A) = 0;                          // set up on A (may be called again)
   virtual Eigen::VectorXd apply(const Eigen::VectorXd& r) const = 0;     // z ~ A^-1 r
   virtual std::string name() const = 0;
+  // A preconditioner set up on an earlier step's matrix is told the matrix of this step's solves before them
+  // (useMatrix; compute implies it), and that they are over (releaseMatrix). amg smooths its finest level with
+  // that matrix and keeps no copy of its own between steps; the others keep using the matrix of their set-up.
+  virtual void useMatrix(const PpeMatrix&) {}
+  virtual void releaseMatrix() {}
 
   // The interface Eigen's iterative solvers call.
   Eigen::VectorXd solve(const Eigen::VectorXd& r) const { return apply(r); }
