@@ -51,8 +51,13 @@ hypre_ParCSRMatrix* copyToParCsr(const PpeMatrix& A) {
   const auto nonZeros = HYPRE_Int(A.nonZeros());
   HYPRE_BigInt starts[2] = {0, HYPRE_BigInt(n)};
   hypre_ParCSRMatrix* M = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, n, n, starts, starts, 0, nonZeros, 0);
-  hypre_ParCSRMatrixInitialize(M);
   hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(M);
+  // Allocated here without zeroing (Initialize allocates only what is still null, with calloc, whose zeroing of
+  // 0.25 GB at 1e6 particles ran on one thread; sphBench isph 1e6, 2 threads: 1.74 against 1.64 s per step)
+  hypre_CSRMatrixI(diag) = hypre_TAlloc(HYPRE_Int, n + 1, HYPRE_MEMORY_HOST);
+  hypre_CSRMatrixJ(diag) = hypre_TAlloc(HYPRE_Int, nonZeros, HYPRE_MEMORY_HOST);
+  hypre_CSRMatrixData(diag) = hypre_TAlloc(HYPRE_Real, nonZeros, HYPRE_MEMORY_HOST);
+  hypre_ParCSRMatrixInitialize(M);
   HYPRE_Int* rowStart = hypre_CSRMatrixI(diag);
   HYPRE_Int* column = hypre_CSRMatrixJ(diag);
   HYPRE_Real* value = hypre_CSRMatrixData(diag);
@@ -71,6 +76,34 @@ hypre_ParCSRMatrix* copyToParCsr(const PpeMatrix& A) {
   }
   rowStart[n] = nonZeros;
   return M; // like the assembled IJ matrix: no communication package yet (BoomerAMG's set-up makes one)
+}
+
+// A in hypre's ParCSR form without a copy: hypre's arrays are A's own, when A is compressed and every row starts
+// with its diagonal (IsphSolver assembles that layout when the preconditioner asks for it). nullptr otherwise.
+hypre_ParCSRMatrix* viewAsParCsr(const PpeMatrix& A) {
+  const auto n = HYPRE_Int(A.rows());
+  if (!A.isCompressed()) return nullptr;
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  for (HYPRE_Int i = 0; i < n; ++i)
+    if (outer[i] == outer[i + 1] || inner[outer[i]] != i) return nullptr;
+  HYPRE_BigInt starts[2] = {0, HYPRE_BigInt(n)};
+  hypre_ParCSRMatrix* M = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, n, n, starts, starts, 0, HYPRE_Int(A.nonZeros()), 0);
+  hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(M);
+  hypre_CSRMatrixI(diag) = const_cast<int*>(outer); // hypre reads them only
+  hypre_CSRMatrixJ(diag) = const_cast<int*>(inner);
+  hypre_CSRMatrixData(diag) = const_cast<double*>(A.valuePtr());
+  hypre_CSRMatrixOwnsData(diag) = 0;
+  hypre_ParCSRMatrixInitialize(M); // the (empty) off-processor block
+  return M;
+}
+// hypre frees a CSR matrix's row starts even when it does not own the data: a view gives its arrays back first.
+void destroyView(hypre_ParCSRMatrix* M) {
+  hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(M);
+  hypre_CSRMatrixI(diag) = nullptr;
+  hypre_CSRMatrixJ(diag) = nullptr;
+  hypre_CSRMatrixData(diag) = nullptr;
+  hypre_ParCSRMatrixDestroy(M);
 }
 
 class BoomerAmgPreconditioner final : public PressurePreconditioner {
@@ -111,6 +144,12 @@ public:
     // takes more iterations (5.8 against 4.6 per step).
     HYPRE_BoomerAMGSetAggNumLevels(amg_, 1);
     HYPRE_BoomerAMGSetup(amg_, reinterpret_cast<HYPRE_ParCSRMatrix>(matrix_), rhs_.par, sol_.par);
+    // the shifted copy was for the set-up (the coarse levels); the solves can take A itself
+    if (hypre_ParCSRMatrix* view = viewAsParCsr(A)) {
+      releaseMatrix();
+      matrix_ = view;
+      matrixIsView_ = true;
+    }
   }
 
   // The finest level of the V-cycle is the matrix passed to HYPRE_BoomerAMGSolve (hypre keeps the set-up's
@@ -118,12 +157,16 @@ public:
   void useMatrix(const PpeMatrix& A) override {
     if (!amg_ || HYPRE_BigInt(A.rows()) != n_) return compute(A);
     releaseMatrix();
-    matrix_ = copyToParCsr(A);
+    matrix_ = viewAsParCsr(A);
+    matrixIsView_ = matrix_ != nullptr;
+    if (!matrix_) matrix_ = copyToParCsr(A);
   }
   void releaseMatrix() override {
     if (!matrix_) return;
-    hypre_ParCSRMatrixDestroy(matrix_);
+    if (matrixIsView_) destroyView(matrix_);
+    else hypre_ParCSRMatrixDestroy(matrix_);
     matrix_ = nullptr;
+    matrixIsView_ = false;
     if (amg_) hypre_ParAMGDataAArray(reinterpret_cast<hypre_ParAMGData*>(amg_))[0] = nullptr; // it pointed there
   }
 
@@ -138,6 +181,7 @@ public:
   }
 
   std::string name() const override { return "amg"; }
+  bool takesDiagonalFirstRows() const override { return true; }
 
 private:
   struct Vector {
@@ -146,15 +190,15 @@ private:
   };
   void release() {
     if (amg_) HYPRE_BoomerAMGDestroy(amg_);
-    if (matrix_) hypre_ParCSRMatrixDestroy(matrix_);
+    amg_ = nullptr;
+    releaseMatrix();
     for (auto* v : {&rhs_, &sol_})
       if (v->ij) HYPRE_IJVectorDestroy(v->ij);
-    amg_ = nullptr;
-    matrix_ = nullptr;
     rhs_ = sol_ = Vector{};
   }
   HYPRE_BigInt n_ = 0;
-  hypre_ParCSRMatrix* matrix_ = nullptr; // the matrix of the current solves (finest level); owned
+  hypre_ParCSRMatrix* matrix_ = nullptr; // the matrix of the current solves (finest level): a copy or a view
+  bool matrixIsView_ = false;
   Vector rhs_, sol_;
   HYPRE_Solver amg_ = nullptr;
 };

@@ -59,6 +59,67 @@ TEST(PressurePreconditioner, AmgIterationsStayNearlyFlatUnderRefinement) {
   EXPECT_GE(ilutFine, 2 * ilutCoarse) << ilutCoarse << " -> " << ilutFine; // control: ilut grows ~ with m
 }
 
+// The same matrix with the diagonal first in every row (hypre's layout, which amg uses without a copy).
+PpeMatrix diagonalFirst(const PpeMatrix& A) {
+  PpeMatrix D = A;
+  for (Index i = 0; i < D.rows(); ++i) {
+    int* col = D.innerIndexPtr() + D.outerIndexPtr()[i];
+    double* val = D.valuePtr() + D.outerIndexPtr()[i];
+    for (int k = D.outerIndexPtr()[i + 1] - D.outerIndexPtr()[i] - 1; k > 0; --k)
+      if (col[k] == i) { std::swap(col[k], col[k - 1]); std::swap(val[k], val[k - 1]); }
+  }
+  return D;
+}
+
+int bicgstabIterations(const PpeMatrix& A, const PressurePreconditioner& pre) {
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
+  Eigen::Index iters = 5000;
+  double tol = 1e-8;
+  EXPECT_TRUE(Eigen::internal::bicgstab(A, b, x, pre, iters, tol));
+  EXPECT_LT((A * x - b).norm() / b.norm(), 1e-7);
+  return int(iters);
+}
+
+// amg is set up on one step's matrix and then smooths its finest level with the matrix of each later step
+// (useMatrix), in either row layout; between the steps' solves it holds no matrix (releaseMatrix).
+TEST(PressurePreconditioner, AmgTakesEachStepsMatrixInEitherRowLayout) {
+  const PpeMatrix A = poisson2d(48), Af = diagonalFirst(A);
+  ASSERT_EQ(Af.innerIndexPtr()[Af.outerIndexPtr()[100]], 100);
+  ASSERT_LT((Eigen::MatrixXd(A) - Eigen::MatrixXd(Af)).norm(), 1e-300); // the same matrix
+  auto columnOrder = makePressurePreconditioner("amg", 0), hypreOrder = makePressurePreconditioner("amg", 0);
+  EXPECT_FALSE(makePressurePreconditioner("ilu0", 0)->takesDiagonalFirstRows());
+  EXPECT_TRUE(hypreOrder->takesDiagonalFirstRows());
+  columnOrder->compute(A);
+  hypreOrder->compute(Af);
+  const int itersCopy = bicgstabIterations(A, *columnOrder), itersView = bicgstabIterations(Af, *hypreOrder);
+  EXPECT_LE(std::abs(itersCopy - itersView), 1) << itersCopy << " against " << itersView;
+  // a later step: a nearby matrix with another pattern, as the particles move (diagonal couplings added, as an
+  // M-matrix: negative off-diagonals, the diagonal raised by as much)
+  std::vector<Eigen::Triplet<double>> t;
+  const int m = 48;
+  for (Index i = 0; i < A.rows(); ++i) {
+    for (PpeMatrix::InnerIterator it(A, i); it; ++it) t.emplace_back(int(i), int(it.col()), it.value());
+    for (const int j : {int(i) - m - 1, int(i) + m + 1})
+      if (j >= 0 && j < A.rows()) {
+        t.emplace_back(int(i), j, -0.2);
+        t.emplace_back(int(i), int(i), 0.2);
+      }
+  }
+  PpeMatrix B(A.rows(), A.cols());
+  B.setFromTriplets(t.begin(), t.end());
+  ASSERT_GT(B.nonZeros(), A.nonZeros());
+  const PpeMatrix Bf = diagonalFirst(B);
+  for (auto* pre : {columnOrder.get(), hypreOrder.get()}) {
+    pre->releaseMatrix();
+    EXPECT_ANY_THROW(pre->apply(Eigen::VectorXd::Ones(A.rows()))); // no matrix between the steps
+    pre->useMatrix(pre == columnOrder.get() ? B : Bf);
+    Identity none;
+    const int plain = bicgstabIterations(B, none);
+    EXPECT_LT(3 * bicgstabIterations(pre == columnOrder.get() ? B : Bf, *pre), plain);
+  }
+}
+
 TEST(PressurePreconditioner, TwoLevelGrowsMoreSlowlyThanIluZeroUnderRefinement) {
   auto two = makePressurePreconditioner("twoLevel", 0), ilu = makePressurePreconditioner("ilu0", 0);
   const int twoCoarse = iterationsWith(*two, 32), twoFine = iterationsWith(*two, 128);

@@ -63,6 +63,9 @@ public:
   // that matrix and keeps no copy of its own between steps; the others keep using the matrix of their set-up.
   virtual void useMatrix(const PpeMatrix&) {}
   virtual void releaseMatrix() {}
+  // Rows with the diagonal entry first (the rest in column order) are hypre's layout: amg then uses the step's
+  // matrix in place instead of copying it. Any row order works with every preconditioner.
+  virtual bool takesDiagonalFirstRows() const { return false; }
 
   // The interface Eigen's iterative solvers call.
   Eigen::VectorXd solve(const Eigen::VectorXd& r) const { return apply(r); }
