@@ -1,10 +1,13 @@
-// "amg" pressure preconditioner: one BoomerAMG V-cycle of hypre (Falgout & Yang 2002; LLNL, Debian libhypre-dev)
-// per application (see sph/solver/PressurePreconditioner.hpp for the settings and the diagonal shift).
+// "amg" pressure preconditioner: one V-cycle per application on the hierarchy of hypre's BoomerAMG (Falgout & Yang
+// 2002; LLNL, Debian libhypre-dev; see sph/solver/PressurePreconditioner.hpp for the settings and the diagonal
+// shift). hypre sets the hierarchy up; the cycle itself is libsph's ParallelVCycle (OpenMP, the same bits on any
+// thread count), because Debian's hypre runs its own on one thread.
 //
 // hypre is an MPI library; libsph runs it on MPI_COMM_SELF. MPI is initialised on first use when the host
 // program has not done so, and finalised at exit.
 #include "sph/solver/PressurePreconditioner.hpp"
 #include "sph/core/Error.hpp"
+#include "sph/solver/ParallelVCycle.hpp"
 
 #include <HYPRE.h>
 #include <HYPRE_parcsr_ls.h>
@@ -78,129 +81,94 @@ hypre_ParCSRMatrix* copyToParCsr(const PpeMatrix& A) {
   return M; // like the assembled IJ matrix: no communication package yet (BoomerAMG's set-up makes one)
 }
 
-// A in hypre's ParCSR form without a copy: hypre's arrays are A's own, when A is compressed and every row starts
-// with its diagonal (IsphSolver assembles that layout when the preconditioner asks for it). nullptr otherwise.
-hypre_ParCSRMatrix* viewAsParCsr(const PpeMatrix& A) {
-  const auto n = HYPRE_Int(A.rows());
-  if (!A.isCompressed()) return nullptr;
-  const int* outer = A.outerIndexPtr();
-  const int* inner = A.innerIndexPtr();
-  for (HYPRE_Int i = 0; i < n; ++i)
-    if (outer[i] == outer[i + 1] || inner[outer[i]] != i) return nullptr;
-  HYPRE_BigInt starts[2] = {0, HYPRE_BigInt(n)};
-  hypre_ParCSRMatrix* M = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, n, n, starts, starts, 0, HYPRE_Int(A.nonZeros()), 0);
-  hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(M);
-  hypre_CSRMatrixI(diag) = const_cast<int*>(outer); // hypre reads them only
-  hypre_CSRMatrixJ(diag) = const_cast<int*>(inner);
-  hypre_CSRMatrixData(diag) = const_cast<double*>(A.valuePtr());
-  hypre_CSRMatrixOwnsData(diag) = 0;
-  hypre_ParCSRMatrixInitialize(M); // the (empty) off-processor block
-  return M;
+// A hypre CSR block as an Eigen matrix (rows as hypre orders them: the diagonal first).
+ParallelVCycle::Matrix toEigen(const hypre_CSRMatrix* M) {
+  const HYPRE_Int rows = hypre_CSRMatrixNumRows(M), nonZeros = hypre_CSRMatrixNumNonzeros(M);
+  ParallelVCycle::Matrix E(rows, hypre_CSRMatrixNumCols(M));
+  E.resizeNonZeros(nonZeros);
+  std::copy(hypre_CSRMatrixI(M), hypre_CSRMatrixI(M) + rows + 1, E.outerIndexPtr());
+  std::copy(hypre_CSRMatrixJ(M), hypre_CSRMatrixJ(M) + nonZeros, E.innerIndexPtr());
+  std::copy(hypre_CSRMatrixData(M), hypre_CSRMatrixData(M) + nonZeros, E.valuePtr());
+  return E;
 }
-// hypre frees a CSR matrix's row starts even when it does not own the data: a view gives its arrays back first.
-void destroyView(hypre_ParCSRMatrix* M) {
-  hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(M);
-  hypre_CSRMatrixI(diag) = nullptr;
-  hypre_CSRMatrixJ(diag) = nullptr;
-  hypre_CSRMatrixData(diag) = nullptr;
-  hypre_ParCSRMatrixDestroy(M);
+const hypre_CSRMatrix* serialBlock(hypre_ParCSRMatrix* M) {
+  SPH_CHECK(hypre_CSRMatrixNumCols(hypre_ParCSRMatrixOffd(M)) == 0, "hypre matrix with an off-processor block");
+  return hypre_ParCSRMatrixDiag(M);
 }
 
 class BoomerAmgPreconditioner final : public PressurePreconditioner {
 public:
   BoomerAmgPreconditioner() { ensureMpiAndHypre(); }
-  ~BoomerAmgPreconditioner() override { release(); }
 
+  // hypre's set-up on the shifted copy of A; its coarse levels and interpolations are copied out, and everything
+  // hypre allocated is freed before the solves.
   void compute(const PpeMatrix& A) override {
-    release();
-    n_ = HYPRE_BigInt(A.rows());
-    const HYPRE_BigInt last = n_ - 1;
-    matrix_ = copyToParCsr(A);
-    for (auto* v : {&rhs_, &sol_}) {
-      HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, last, &v->ij);
-      HYPRE_IJVectorSetObjectType(v->ij, HYPRE_PARCSR);
-      HYPRE_IJVectorInitialize(v->ij);
-      HYPRE_IJVectorAssemble(v->ij);
-      HYPRE_IJVectorGetObject(v->ij, reinterpret_cast<void**>(&v->par));
+    cycle_.reset();
+    rows_ = A.rows();
+    hypre_ParCSRMatrix* shifted = copyToParCsr(A);
+    const HYPRE_BigInt last = HYPRE_BigInt(A.rows()) - 1;
+    HYPRE_IJVector ij[2];
+    HYPRE_ParVector par[2];
+    for (int k = 0; k < 2; ++k) {
+      HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, last, &ij[k]);
+      HYPRE_IJVectorSetObjectType(ij[k], HYPRE_PARCSR);
+      HYPRE_IJVectorInitialize(ij[k]);
+      HYPRE_IJVectorAssemble(ij[k]);
+      HYPRE_IJVectorGetObject(ij[k], reinterpret_cast<void**>(&par[k]));
     }
-    HYPRE_BoomerAMGCreate(&amg_);
-    HYPRE_BoomerAMGSetPrintLevel(amg_, 0);
-    HYPRE_BoomerAMGSetMaxIter(amg_, 1); // one V-cycle: a preconditioner
-    HYPRE_BoomerAMGSetTol(amg_, 0.0);
-    HYPRE_BoomerAMGSetCoarsenType(amg_, 10); // HMIS
-    HYPRE_BoomerAMGSetInterpType(amg_, 6);   // extended+i
+    HYPRE_Solver amg = nullptr;
+    HYPRE_BoomerAMGCreate(&amg);
+    HYPRE_BoomerAMGSetPrintLevel(amg, 0);
+    HYPRE_BoomerAMGSetMaxIter(amg, 1); // one V-cycle: a preconditioner
+    HYPRE_BoomerAMGSetTol(amg, 0.0);
+    HYPRE_BoomerAMGSetCoarsenType(amg, 10); // HMIS
+    HYPRE_BoomerAMGSetInterpType(amg, 6);   // extended+i
     // l1-scaled Gauss-Seidel, one forward sweep on the way down and one backward sweep on the way up (hypre relax
     // types 13 and 14) instead of a symmetric (forward + backward) sweep at both (type 8): half the smoothing
     // work per V-cycle. The V-cycle is then not symmetric, which GMRES and BiCGSTAB do not need. sphBench isph,
     // GMRES to 1e-8 after 3 untimed steps: 6.8 against 6 iterations per step at 1e4 and 4.6 against 3.6 at 1e6,
     // but each step faster, 18.7 against 20.6 ms at 1e4 and 2.39 against 2.46 s at 1e6 on 1 thread, 1.70 against
     // 1.84 s at 1e6 on 2 (docs/results/performance.md, round 9). The coarsest level keeps the direct solve.
-    HYPRE_BoomerAMGSetCycleRelaxType(amg_, 13, 1);
-    HYPRE_BoomerAMGSetCycleRelaxType(amg_, 14, 2);
-    HYPRE_BoomerAMGSetCycleRelaxType(amg_, 9, 3);
-    HYPRE_BoomerAMGSetStrongThreshold(amg_, 0.25);
+    HYPRE_BoomerAMGSetCycleRelaxType(amg, 13, 1);
+    HYPRE_BoomerAMGSetCycleRelaxType(amg, 14, 2);
+    HYPRE_BoomerAMGSetCycleRelaxType(amg, 9, 3);
+    HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
     // One level of aggressive coarsening: a smaller hierarchy (the peak resident set of an ISPH step at 1e6 fell
     // from 2,175 to 2,018 B per particle) for the same step time (2.39 against 2.38 s, GMRES to 1e-8), though it
     // takes more iterations (5.8 against 4.6 per step).
-    HYPRE_BoomerAMGSetAggNumLevels(amg_, 1);
-    HYPRE_BoomerAMGSetup(amg_, reinterpret_cast<HYPRE_ParCSRMatrix>(matrix_), rhs_.par, sol_.par);
-    // the shifted copy was for the set-up (the coarse levels); the solves can take A itself
-    if (hypre_ParCSRMatrix* view = viewAsParCsr(A)) {
-      releaseMatrix();
-      matrix_ = view;
-      matrixIsView_ = true;
-    }
+    HYPRE_BoomerAMGSetAggNumLevels(amg, 1);
+    HYPRE_BoomerAMGSetup(amg, reinterpret_cast<HYPRE_ParCSRMatrix>(shifted), par[0], par[1]);
+    auto* data = reinterpret_cast<hypre_ParAMGData*>(amg);
+    const int levels = hypre_ParAMGDataNumLevels(data);
+    std::vector<ParallelVCycle::Matrix> coarse, interpolation;
+    for (int l = 1; l < levels; ++l) coarse.push_back(toEigen(serialBlock(hypre_ParAMGDataAArray(data)[l])));
+    for (int l = 0; l + 1 < levels; ++l) interpolation.push_back(toEigen(serialBlock(hypre_ParAMGDataPArray(data)[l])));
+    const Eigen::MatrixXd coarsest(levels > 1 ? coarse.back() : toEigen(serialBlock(shifted)));
+    HYPRE_BoomerAMGDestroy(amg);
+    hypre_ParCSRMatrixDestroy(shifted);
+    for (auto& v : ij) HYPRE_IJVectorDestroy(v);
+    cycle_ = std::make_unique<ParallelVCycle>(std::move(coarse), std::move(interpolation), coarsest);
+    cycle_->setFinest(A);
   }
 
-  // The finest level of the V-cycle is the matrix passed to HYPRE_BoomerAMGSolve (hypre keeps the set-up's
-  // coarse levels, interpolation and l1 row norms), so a step between set-ups hands hypre its own matrix.
   void useMatrix(const PpeMatrix& A) override {
-    if (!amg_ || HYPRE_BigInt(A.rows()) != n_) return compute(A);
-    releaseMatrix();
-    matrix_ = viewAsParCsr(A);
-    matrixIsView_ = matrix_ != nullptr;
-    if (!matrix_) matrix_ = copyToParCsr(A);
+    if (!cycle_ || (cycle_->levels() > 1 && A.rows() != rows_)) return compute(A);
+    cycle_->setFinest(A);
   }
   void releaseMatrix() override {
-    if (!matrix_) return;
-    if (matrixIsView_) destroyView(matrix_);
-    else hypre_ParCSRMatrixDestroy(matrix_);
-    matrix_ = nullptr;
-    matrixIsView_ = false;
-    if (amg_) hypre_ParAMGDataAArray(reinterpret_cast<hypre_ParAMGData*>(amg_))[0] = nullptr; // it pointed there
+    if (cycle_) cycle_->releaseFinest();
   }
 
   Eigen::VectorXd apply(const Eigen::VectorXd& r) const override {
-    double* b = hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(rhs_.par)));
-    double* x = hypre_VectorData(hypre_ParVectorLocalVector(reinterpret_cast<hypre_ParVector*>(sol_.par)));
-    std::copy(r.data(), r.data() + r.size(), b);
-    std::fill(x, x + n_, 0.0);
-    SPH_CHECK(matrix_, "amg applied without the step's matrix (useMatrix)");
-    HYPRE_BoomerAMGSolve(amg_, reinterpret_cast<HYPRE_ParCSRMatrix>(matrix_), rhs_.par, sol_.par);
-    return Eigen::Map<const Eigen::VectorXd>(x, Eigen::Index(n_));
+    SPH_CHECK(cycle_ && cycle_->hasFinest(), "amg applied without the step's matrix (useMatrix)");
+    return cycle_->apply(r);
   }
 
   std::string name() const override { return "amg"; }
-  bool takesDiagonalFirstRows() const override { return true; }
 
 private:
-  struct Vector {
-    HYPRE_IJVector ij = nullptr;
-    HYPRE_ParVector par = nullptr;
-  };
-  void release() {
-    if (amg_) HYPRE_BoomerAMGDestroy(amg_);
-    amg_ = nullptr;
-    releaseMatrix();
-    for (auto* v : {&rhs_, &sol_})
-      if (v->ij) HYPRE_IJVectorDestroy(v->ij);
-    rhs_ = sol_ = Vector{};
-  }
-  HYPRE_BigInt n_ = 0;
-  hypre_ParCSRMatrix* matrix_ = nullptr; // the matrix of the current solves (finest level): a copy or a view
-  bool matrixIsView_ = false;
-  Vector rhs_, sol_;
-  HYPRE_Solver amg_ = nullptr;
+  std::unique_ptr<ParallelVCycle> cycle_;
+  Eigen::Index rows_ = 0;
 };
 } // namespace
 

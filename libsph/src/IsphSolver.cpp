@@ -43,8 +43,7 @@ struct ConstrainedOperator {
   }
 };
 
-// The PPE of step 5, assembled straight into CSR (rows in particle order, columns sorted within each row, or
-// with the diagonal first and the rest sorted when the preconditioner can then use the rows as they are: amg).
+// The PPE of step 5, assembled straight into CSR (rows in particle order, columns sorted within each row).
 struct PpeSystem {
   PpeMatrix A;
   Eigen::VectorXd b, w, rowSign; // right-hand side, zero-mean weights, -1 on fluid rows and +1 on wall rows
@@ -54,7 +53,7 @@ struct PpeSystem {
 template <class Ties, class WallRhs, class Volume>
 PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const std::vector<Index>& walls,
                       const Ties& ties, const Eigen::VectorXd& div, double rhoOverDt, WallRhs wallRhs,
-                      const Volume& volume, bool diagonalFirst) {
+                      const Volume& volume) {
   const Index n = lap.rows();
   PpeSystem sys;
   std::vector<Index> wallSlot(size_t(n), -1);
@@ -81,8 +80,7 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
       double d = 0;
       for (Index p = lap.begin(i); p < lap.end(i); ++p) d += lap.weight(0, p);
       diag[i] = d;
-      bool placed = diagonalFirst;
-      if (diagonalFirst) { inner[size_t(q)] = int(i); value[size_t(q++)] = d; }
+      bool placed = false;
       for (Index p = lap.begin(i); p < lap.end(i); ++p) {
         if (!placed && lap.neighbour(p) > i) { inner[size_t(q)] = int(i); value[size_t(q++)] = d; placed = true; }
         inner[size_t(q)] = lap.neighbour(p);
@@ -95,7 +93,7 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
       if (k >= 0)
         for (Index t = ties.offset[size_t(k)]; t < ties.offset[size_t(k) + 1]; ++t)
           row.emplace_back(int(ties.source[size_t(t)]), -ties.weight[size_t(t)]);
-      std::sort(row.begin() + (diagonalFirst ? 1 : 0), row.end()); // p_w's own entry is first
+      std::sort(row.begin(), row.end());
       for (const auto& [j, v] : row) { inner[size_t(q)] = j; value[size_t(q++)] = v; }
     }
   }
@@ -385,8 +383,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // algebraic multigrid needs); wall tie rows are scaled by the mean fluid diagonal so that all rows have the
   // same magnitude.
   const PpeSystem sys = assemblePpe(lapP, fluid, walls, ties, div, rho / (theta * dt),
-                                    [&](size_t k) { return rho * s_.bodyForce.dot(X.x(walls[k]) - mirror[k]); }, X.volume,
-                                    im.preconditioner->takesDiagonalFirstRows());
+                                    [&](size_t k) { return rho * s_.bodyForce.dot(X.x(walls[k]) - mirror[k]); }, X.volume);
   const Eigen::VectorXd& b = sys.b;
   const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.fluidDiagonal};
   info.timings.ppeAssembly = since(t);

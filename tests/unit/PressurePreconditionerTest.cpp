@@ -11,6 +11,9 @@
 
 #include <Eigen/IterativeLinearSolvers>
 #include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
 
 using namespace sph;
 
@@ -88,8 +91,6 @@ TEST(PressurePreconditioner, AmgTakesEachStepsMatrixInEitherRowLayout) {
   ASSERT_EQ(Af.innerIndexPtr()[Af.outerIndexPtr()[100]], 100);
   ASSERT_LT((Eigen::MatrixXd(A) - Eigen::MatrixXd(Af)).norm(), 1e-300); // the same matrix
   auto columnOrder = makePressurePreconditioner("amg", 0), hypreOrder = makePressurePreconditioner("amg", 0);
-  EXPECT_FALSE(makePressurePreconditioner("ilu0", 0)->takesDiagonalFirstRows());
-  EXPECT_TRUE(hypreOrder->takesDiagonalFirstRows());
   columnOrder->compute(A);
   hypreOrder->compute(Af);
   const int itersCopy = bicgstabIterations(A, *columnOrder), itersView = bicgstabIterations(Af, *hypreOrder);
@@ -118,6 +119,32 @@ TEST(PressurePreconditioner, AmgTakesEachStepsMatrixInEitherRowLayout) {
     const int plain = bicgstabIterations(B, none);
     EXPECT_LT(3 * bicgstabIterations(pre == columnOrder.get() ? B : Bf, *pre), plain);
   }
+}
+
+// amg's V-cycle (ParallelVCycle) splits every level's rows into two fixed halves, so one and two threads give the
+// same bits. 100 x 100 unknowns: above the size (4,000 rows) from which the finest level's sweeps use two threads.
+TEST(PressurePreconditioner, AmgCycleIsBitIdenticalOnOneAndTwoThreads) {
+  const PpeMatrix A = poisson2d(100);
+  Eigen::VectorXd r(A.rows());
+  for (Index k = 0; k < r.size(); ++k) r[k] = std::sin(0.37 * double(k)) + 0.5;
+  const int saved = omp_get_max_threads();
+  std::vector<Eigen::VectorXd> z;
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    auto amg = makePressurePreconditioner("amg", 0);
+    amg->compute(A);
+    z.push_back(amg->apply(r));
+  }
+  omp_set_num_threads(saved);
+  ASSERT_EQ(z[0].size(), z[1].size());
+  EXPECT_EQ(0, std::memcmp(z[0].data(), z[1].data(), sizeof(double) * size_t(z[0].size())));
+  // and a convergent multigrid: ten cycles as a stationary iteration, x += M (r - A x), cut the residual (measured:
+  // to 0.046 of its start; one cycle, HMIS with aggressive coarsening and one sweep each way, is a preconditioner)
+  auto amg = makePressurePreconditioner("amg", 0);
+  amg->compute(A);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
+  for (int k = 0; k < 10; ++k) x += amg->apply(r - A * x);
+  EXPECT_LT((r - A * x).norm(), 0.1 * r.norm());
 }
 
 TEST(PressurePreconditioner, TwoLevelGrowsMoreSlowlyThanIluZeroUnderRefinement) {

@@ -11,16 +11,17 @@
 //   ilut  Eigen::IncompleteLUT (drop tolerance 1e-4, fill factor 3, Eigen's AMD reordering). Fewer iterations
 //         than ilu0, but a factorisation costs ~100 ms at 10^4 unknowns, so it is reused for several steps and
 //         goes stale; slower than ilu0 in every case measured, kept for comparison.
-//   amg   hypre BoomerAMG (LLNL; Debian libhypre-dev), one V-cycle per application: HMIS coarsening (aggressive
-//         on the first level), extended+i interpolation, one forward l1-Gauss-Seidel sweep down and one backward
-//         sweep up (not symmetric; GMRES and BiCGSTAB do not need it); ppe.solver auto takes GMRES with it. Its
-//         iteration count stays nearly flat in N, which is what the solve needs at 10^5..10^6 particles. It is set
-//         up on A with its diagonal scaled by (1 + min(1e-4, 1/N)): the PPE matrix is singular (constants are its
-//         null space, closed by the zero-mean rank-one term outside the matrix), and the coarsest-level direct
-//         solve of a singular matrix returns garbage. Between set-ups it smooths the finest level with the
-//         matrix of the step (useMatrix), copied into hypre for the step's solves and dropped after them: the
-//         set-up's own copy of the finest matrix, 0.25 kB per particle in 2D, is not held through the stencil
-//         builds of the next steps.
+//   amg   algebraic multigrid, one V-cycle per application, on the hierarchy of hypre's BoomerAMG (LLNL; Debian
+//         libhypre-dev): HMIS coarsening (aggressive on the first level), extended+i interpolation. hypre sets the
+//         hierarchy up on A with its diagonal scaled by (1 + min(1e-4, 1/N)) (the PPE matrix is singular:
+//         constants are its null space, closed by the zero-mean rank-one term outside the matrix, and the
+//         coarsest-level direct solve of a singular matrix returns garbage); its coarse levels and interpolations
+//         are copied out and hypre's objects freed. The cycle is ParallelVCycle (sph/solver/ParallelVCycle.hpp):
+//         one forward hybrid l1-Gauss-Seidel sweep down, one backward sweep up, a dense LU on the coarsest level,
+//         threaded and bit-identical for any thread count (Debian's hypre cycles on one thread: at 1e6 particles
+//         that was half of a 2-thread step). Between set-ups the finest level is the step's own matrix
+//         (useMatrix). ppe.solver auto takes GMRES with it. Its iteration count stays nearly flat in N, which is
+//         what the solve needs at 10^5..10^6 particles.
 //   twoLevel  ilu0 plus an additive coarse correction P A_c^-1 P^T on plain aggregates (TwoLevelPreconditioner.cpp):
 //         the smooth error ILU(0) reduces slowly is solved on ~N/25 unknowns by sparse LU. Re = 1000 cavity, GMRES at
 //         1e-2: 11.9 products per step against 16.7, 0.61-0.68 of ilu0's PPE time. Not chosen by auto: its coarse
@@ -63,9 +64,6 @@ public:
   // that matrix and keeps no copy of its own between steps; the others keep using the matrix of their set-up.
   virtual void useMatrix(const PpeMatrix&) {}
   virtual void releaseMatrix() {}
-  // Rows with the diagonal entry first (the rest in column order) are hypre's layout: amg then uses the step's
-  // matrix in place instead of copying it. Any row order works with every preconditioner.
-  virtual bool takesDiagonalFirstRows() const { return false; }
 
   // The interface Eigen's iterative solvers call.
   Eigen::VectorXd solve(const Eigen::VectorXd& r) const { return apply(r); }
