@@ -204,6 +204,7 @@ template <int D> struct IsphSolver<D>::Impl {
   double lastDt = 0;
   std::unique_ptr<PressurePreconditioner> preconditioner; // refreshed every ppePreconditionerInterval steps
   long preconditionerAge = 1 << 30;
+  Index lastPairCount = 0;           // the last neighbour list's pairs (its size hint for the next one)
   int preconditionerIterations = 0;  // iterations of the first solve after the last refresh
 };
 
@@ -309,7 +310,8 @@ template <int D> StepInfo IsphSolver<D>::step() {
   const auto& wallVelocity = im.wallVelocity;
 
   // 1. neighbours and stencils
-  auto nl = buildNeighbourList<D>(X, s_.domain, {s_.kernel, h, s_.backend, &fluid}); // wall rows are not needed
+  auto nl = buildNeighbourList<D>(X, s_.domain, {s_.kernel, h, s_.backend, &fluid, im.lastPairCount}); // no wall rows
+  im.lastPairCount = nl.pairCount();
   info.neighbourCount.resize(size_t(n));
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) info.neighbourCount[size_t(im.order[size_t(i)])] = int(nl.count(i));

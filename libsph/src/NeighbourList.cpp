@@ -35,6 +35,10 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const S
   std::vector<std::vector<int>> local(static_cast<size_t>(nt));
   std::vector<Index> chunkBegin(static_cast<size_t>(nt) + 1);
   for (int t = 0; t <= nt; ++t) chunkBegin[size_t(t)] = n * t / nt;
+  if (s.expectedPairs > 0)
+    for (int t = 0; t < nt; ++t) // the rows' share and 5 % more
+      local[size_t(t)].reserve(size_t(double(s.expectedPairs) * double(chunkBegin[size_t(t) + 1] - chunkBegin[size_t(t)]) /
+                                      double(std::max<Index>(n, 1)) * 1.05) + 64);
 
 #pragma omp parallel num_threads(nt)
   {
@@ -42,7 +46,7 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const S
     // The buffer is the thread's own object until the end: with push_back into local[t] itself, the two
     // threads updated the end pointers of adjacent vector objects, one cache line, at every pair (false
     // sharing: this pass ran 1.3x faster on 2 threads than on 1, against 1.65x for the second pass).
-    std::vector<int> buf;
+    std::vector<int> buf = std::move(local[size_t(t)]); // empty, perhaps with the reserved capacity
     std::vector<PairCandidate<D>> row;
     for (Index i = chunkBegin[size_t(t)]; i < chunkBegin[size_t(t) + 1]; ++i) {
       const size_t first = buf.size();
