@@ -35,10 +35,29 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const S
   std::vector<std::vector<int>> local(static_cast<size_t>(nt));
   std::vector<Index> chunkBegin(static_cast<size_t>(nt) + 1);
   for (int t = 0; t <= nt; ++t) chunkBegin[size_t(t)] = n * t / nt;
-  if (s.expectedPairs > 0)
-    for (int t = 0; t < nt; ++t) // the rows' share and 5 % more
-      local[size_t(t)].reserve(size_t(double(s.expectedPairs) * double(chunkBegin[size_t(t) + 1] - chunkBegin[size_t(t)]) /
-                                      double(std::max<Index>(n, 1)) * 1.05) + 64);
+  // The buffers are allocated here, by the calling thread, for the expected pairs (the caller's figure, or one
+  // estimated from 256 rows spread over the cloud) and 5 % more; a buffer grown inside the parallel region would
+  // live in that thread's malloc arena, which keeps its pages apart from the rest of the heap.
+  double expected = double(s.expectedPairs);
+  if (expected <= 0 && n > 0) {
+    const Index samples = std::min<Index>(n, 256);
+    std::vector<int> probe;
+    std::vector<PairCandidate<D>> probeRow;
+    for (Index k = 0; k < samples; ++k) {
+      const Index i = k * n / samples;
+      if (!nl.searched(i)) continue;
+      if constexpr (requires { search.queryIndices(i, probe); }) search.queryIndices(i, probe);
+      else {
+        probeRow.clear();
+        search.query(i, probeRow);
+        probe.resize(probe.size() + probeRow.size());
+      }
+    }
+    expected = double(probe.size()) / double(samples) * double(n);
+  }
+  for (int t = 0; t < nt; ++t) // the rows' share
+    local[size_t(t)].reserve(size_t(expected * double(chunkBegin[size_t(t) + 1] - chunkBegin[size_t(t)]) /
+                                    double(std::max<Index>(n, 1)) * 1.05) + 64);
 
 #pragma omp parallel num_threads(nt)
   {

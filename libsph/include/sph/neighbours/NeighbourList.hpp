@@ -35,9 +35,10 @@ struct NeighbourSettings {
   // that stencils skip them: IsphSolver needs no row of a wall particle (its PPE row is a mirror tie, and no
   // operator is applied there), 11 % of the rows of the 100 x 100 cavity. Columns are never masked.
   const std::vector<char>* rows = nullptr;
-  // Expected number of pairs (0: unknown), e.g. the previous step's: the search buffers are then allocated once,
-  // by the calling thread, instead of growing by doubling in each thread (at 1e6 particles the worker thread's
-  // buffer outgrew its malloc arena and came back as 20,000 fresh pages per ISPH step).
+  // Expected number of pairs, e.g. the previous step's (0: estimated from a sample of rows). The search buffers
+  // are allocated for it by the calling thread, instead of growing by doubling in each thread: at 1e6 particles
+  // the worker thread's buffer outgrew its malloc arena and came back as 20,000 fresh pages per ISPH step, and a
+  // worker's arena keeps what it held apart from the rest of the heap (0.1-0.3 kB per particle at 1e5).
   Index expectedPairs = 0;
 };
 
