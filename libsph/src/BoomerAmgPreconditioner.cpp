@@ -55,8 +55,7 @@ hypre_ParCSRMatrix* copyToParCsr(const PpeMatrix& A) {
   HYPRE_BigInt starts[2] = {0, HYPRE_BigInt(n)};
   hypre_ParCSRMatrix* M = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, n, n, starts, starts, 0, nonZeros, 0);
   hypre_CSRMatrix* diag = hypre_ParCSRMatrixDiag(M);
-  // Allocated here without zeroing (Initialize allocates only what is still null, with calloc, whose zeroing of
-  // 0.25 GB at 1e6 particles ran on one thread; sphBench isph 1e6, 2 threads: 1.74 against 1.64 s per step)
+  // allocated here without zeroing: Initialize allocates only what is still null, with calloc, zeroing on one thread
   hypre_CSRMatrixI(diag) = hypre_TAlloc(HYPRE_Int, n + 1, HYPRE_MEMORY_HOST);
   hypre_CSRMatrixJ(diag) = hypre_TAlloc(HYPRE_Int, nonZeros, HYPRE_MEMORY_HOST);
   hypre_CSRMatrixData(diag) = hypre_TAlloc(HYPRE_Real, nonZeros, HYPRE_MEMORY_HOST);
@@ -119,19 +118,13 @@ public:
     HYPRE_Solver amg = nullptr;
     HYPRE_BoomerAMGCreate(&amg);
     HYPRE_BoomerAMGSetPrintLevel(amg, 0);
-    HYPRE_BoomerAMGSetMaxIter(amg, 1); // one V-cycle: a preconditioner
-    HYPRE_BoomerAMGSetTol(amg, 0.0);
+    // The hierarchy's settings; the smoothing is ParallelVCycle's (one forward hybrid l1-Gauss-Seidel sweep down,
+    // one backward sweep up: half the work of a symmetric sweep at both, for 6.8 against 6 iterations per step at
+    // 1e4 and 4.6 against 3.6 at 1e6 with hypre's cycle, and faster steps; docs/results/performance.md, round 9).
+    // hypre's relaxation is set to Jacobi only so that its set-up computes no l1 norms of its own.
     HYPRE_BoomerAMGSetCoarsenType(amg, 10); // HMIS
     HYPRE_BoomerAMGSetInterpType(amg, 6);   // extended+i
-    // l1-scaled Gauss-Seidel, one forward sweep on the way down and one backward sweep on the way up (hypre relax
-    // types 13 and 14) instead of a symmetric (forward + backward) sweep at both (type 8): half the smoothing
-    // work per V-cycle. The V-cycle is then not symmetric, which GMRES and BiCGSTAB do not need. sphBench isph,
-    // GMRES to 1e-8 after 3 untimed steps: 6.8 against 6 iterations per step at 1e4 and 4.6 against 3.6 at 1e6,
-    // but each step faster, 18.7 against 20.6 ms at 1e4 and 2.39 against 2.46 s at 1e6 on 1 thread, 1.70 against
-    // 1.84 s at 1e6 on 2 (docs/results/performance.md, round 9). The coarsest level keeps the direct solve.
-    HYPRE_BoomerAMGSetCycleRelaxType(amg, 13, 1);
-    HYPRE_BoomerAMGSetCycleRelaxType(amg, 14, 2);
-    HYPRE_BoomerAMGSetCycleRelaxType(amg, 9, 3);
+    HYPRE_BoomerAMGSetRelaxType(amg, 0);
     HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
     // One level of aggressive coarsening: a smaller hierarchy (the peak resident set of an ISPH step at 1e6 fell
     // from 2,175 to 2,018 B per particle) for the same step time (2.39 against 2.38 s, GMRES to 1e-8), though it
