@@ -130,11 +130,13 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
 // v in the order of `order`: out[k] = v[order[k]] (gather), and back: out[order[k]] = v[k] (scatter).
 Eigen::VectorXd gather(const Eigen::VectorXd& v, const std::vector<Index>& order) {
   Eigen::VectorXd out(v.size());
+#pragma omp parallel for schedule(static)
   for (size_t k = 0; k < order.size(); ++k) out[Index(k)] = v[order[k]];
   return out;
 }
 void scatter(const Eigen::VectorXd& v, const std::vector<Index>& order, Eigen::VectorXd& out) { // into out's storage
   out.resize(v.size());
+#pragma omp parallel for schedule(static)
   for (size_t k = 0; k < order.size(); ++k) out[order[k]] = v[Index(k)];
 }
 

@@ -13,6 +13,7 @@ template <int D>
 PointInterpolation<D> buildPointInterpolation(const ParticleCloud<D>& cloud, const Box<D>& box,
                                               const std::vector<char>& isSource, const std::vector<Vec<D>>& points,
                                               KernelType kernel, double h) {
+  if (points.empty()) return {}; // no cell list over the cloud for nothing (a periodic box has no wall points)
   return withKernel(kernel, [&](auto tag) {
     using K = decltype(tag);
     const KernelEval<K, D> ker(h);

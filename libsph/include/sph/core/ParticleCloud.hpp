@@ -108,15 +108,18 @@ public:
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>> b(scratch.data(), n, c);
 #pragma omp parallel for schedule(static)
       for (Index k = 0; k < n; ++k) b.row(k) = a.row(order[size_t(k)]);
-      a = b;
+#pragma omp parallel for schedule(static)
+      for (Index k = 0; k < n; ++k) a.row(k) = b.row(k);
     };
     reorder(position);
     reorder(volume);
     for (auto& [k, f] : scalars) reorder(f);
     for (auto& [k, f] : vectors) reorder(f);
     std::vector<int> m(static_cast<size_t>(n));
+#pragma omp parallel for schedule(static)
     for (Index k = 0; k < n; ++k) m[size_t(k)] = marker[size_t(order[size_t(k)])];
-    std::copy(m.begin(), m.end(), marker.begin());
+#pragma omp parallel for schedule(static)
+    for (Index k = 0; k < n; ++k) marker[size_t(k)] = m[size_t(k)];
   }
 
   PositionArray position;
