@@ -228,8 +228,8 @@ Schema solverSchema() {
                 "Re = 100 cavity), the previous pressure, or the mean of the last two (fewest on the Re = 1000 "
                 "cavity, whose pressure alternates from step to step at projectionTheta < 1)")
       .optional("preconditioner", Spec::oneOf(pressurePreconditionerNames()), "auto",
-                "ilu0 (zero-fill incomplete LU, the cheapest set-up), ilut (Eigen IncompleteLUT), amg (hypre "
-                "BoomerAMG: flat iteration counts at large N), twoLevel (ilu0 plus a coarse correction on aggregates "
+                "ilu0 (zero-fill incomplete LU, the cheapest set-up), ilut (Eigen IncompleteLUT), amg (algebraic "
+                "multigrid on hypre BoomerAMG's hierarchy, libsph's threaded V-cycle: flat iteration counts at large N), twoLevel (ilu0 plus a coarse correction on aggregates "
                 "of ~25 rows, solved by sparse LU), or auto (ilu0 up to 20000 particles in 2D and 200000 in 3D, amg above)");
   Schema shifting;
   shifting.optional("enabled", Spec::boolean(), true, "Fickian particle shifting on/off")

@@ -27,9 +27,8 @@ struct Identity final : PressurePreconditioner {
   std::string name() const override { return "identity"; }
 };
 
-int iterationsWith(PressurePreconditioner& pre, int m) {
-  const PpeMatrix A = poisson2d(m);
-  pre.compute(A);
+// BiCGSTAB iterations to 1e-8 on A x = 1 with the preconditioner as it is
+int bicgstabIterations(const PpeMatrix& A, const PressurePreconditioner& pre) {
   const Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
   Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
   Eigen::Index iters = 5000;
@@ -37,6 +36,12 @@ int iterationsWith(PressurePreconditioner& pre, int m) {
   EXPECT_TRUE(Eigen::internal::bicgstab(A, b, x, pre, iters, tol));
   EXPECT_LT((A * x - b).norm() / b.norm(), 1e-7);
   return int(iters);
+}
+
+int iterationsWith(PressurePreconditioner& pre, int m) {
+  const PpeMatrix A = poisson2d(m);
+  pre.compute(A);
+  return bicgstabIterations(A, pre);
 }
 
 } // namespace
@@ -72,16 +77,6 @@ PpeMatrix diagonalFirst(const PpeMatrix& A) {
       if (col[k] == i) { std::swap(col[k], col[k - 1]); std::swap(val[k], val[k - 1]); }
   }
   return D;
-}
-
-int bicgstabIterations(const PpeMatrix& A, const PressurePreconditioner& pre) {
-  const Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
-  Eigen::Index iters = 5000;
-  double tol = 1e-8;
-  EXPECT_TRUE(Eigen::internal::bicgstab(A, b, x, pre, iters, tol));
-  EXPECT_LT((A * x - b).norm() / b.norm(), 1e-7);
-  return int(iters);
 }
 
 // amg is set up on one step's matrix and then smooths its finest level with the matrix of each later step
