@@ -118,7 +118,8 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
   meanB /= double(std::max<Index>(nf, 1));
   sys.w /= totalVolume > 0 ? totalVolume : 1.0;
   sys.fluidDiagonal = fluidDiag;
-  for (Index i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) { // row by row, no sums: parallel
     if (fluid[size_t(i)]) { sys.b[i] = -(sys.b[i] - meanB); continue; } // zero-mean, negated with the row
     for (int q = outer[size_t(i)]; q < outer[size_t(i) + 1]; ++q) value[size_t(q)] *= fluidDiag;
     const Index k = wallSlot[size_t(i)];
