@@ -41,7 +41,7 @@ void ensureMpiAndHypre() {
 }
 
 // The PPE matrix in hypre's own storage: one serial ParCSR matrix (no off-processor block) filled in place, with
-// the diagonal first in every row, as hypre's smoothers expect, and the other entries in column order; this is
+// the diagonal first in every row, as hypre's set-up expects, and the other entries in column order; this is
 // the layout HYPRE_IJMatrixAssemble makes from the same rows. Through the IJ interface the set-up step held four
 // copies of the matrix at once (the PPE's, a column and value copy for HYPRE_IJMatrixSetValues, hypre's auxiliary
 // rows and the assembled matrix): 0.5 kB per particle more at the step's peak (valgrind massif, sphBench isph 1e5).
@@ -103,7 +103,6 @@ public:
   // hypre allocated is freed before the solves.
   void compute(const PpeMatrix& A) override {
     cycle_.reset();
-    rows_ = A.rows();
     hypre_ParCSRMatrix* shifted = copyToParCsr(A);
     const HYPRE_BigInt last = HYPRE_BigInt(A.rows()) - 1;
     HYPRE_IJVector ij[2];
@@ -145,7 +144,7 @@ public:
   }
 
   void useMatrix(const PpeMatrix& A) override {
-    if (!cycle_ || (cycle_->levels() > 1 && A.rows() != rows_)) return compute(A);
+    if (!cycle_ || A.rows() != cycle_->finestRows()) return compute(A);
     cycle_->setFinest(A);
   }
   void releaseMatrix() override {
@@ -161,7 +160,6 @@ public:
 
 private:
   std::unique_ptr<ParallelVCycle> cycle_;
-  Eigen::Index rows_ = 0;
 };
 } // namespace
 

@@ -38,21 +38,23 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const S
   // The buffers are allocated here, by the calling thread, for the expected pairs (the caller's figure, or one
   // estimated from 256 rows spread over the cloud) and 5 % more; a buffer grown inside the parallel region would
   // live in that thread's malloc arena, which keeps its pages apart from the rest of the heap.
+  // Row i's neighbour indices appended to out (none for a row left out of the search); row: the backend's scratch.
+  auto appendRow = [&](Index i, std::vector<int>& out, std::vector<PairCandidate<D>>& row) {
+    if (!nl.searched(i)) return;
+    if constexpr (requires { search.queryIndices(i, out); }) { // the indices straight into the buffer
+      search.queryIndices(i, out);
+    } else {
+      row.clear();
+      search.query(i, row);
+      for (const auto& c : row) out.push_back(c.j);
+    }
+  };
   double expected = double(s.expectedPairs);
   if (expected <= 0 && n > 0) {
     const Index samples = std::min<Index>(n, 256);
     std::vector<int> probe;
     std::vector<PairCandidate<D>> probeRow;
-    for (Index k = 0; k < samples; ++k) {
-      const Index i = k * n / samples;
-      if (!nl.searched(i)) continue;
-      if constexpr (requires { search.queryIndices(i, probe); }) search.queryIndices(i, probe);
-      else {
-        probeRow.clear();
-        search.query(i, probeRow);
-        probe.resize(probe.size() + probeRow.size());
-      }
-    }
+    for (Index k = 0; k < samples; ++k) appendRow(k * n / samples, probe, probeRow);
     expected = double(probe.size()) / double(samples) * double(n);
   }
   for (int t = 0; t < nt; ++t) // the rows' share
@@ -69,13 +71,7 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const S
     std::vector<PairCandidate<D>> row;
     for (Index i = chunkBegin[size_t(t)]; i < chunkBegin[size_t(t) + 1]; ++i) {
       const size_t first = buf.size();
-      if constexpr (requires { search.queryIndices(i, buf); }) { // the indices straight into the buffer
-        if (nl.searched(i)) search.queryIndices(i, buf);
-      } else if (nl.searched(i)) {
-        row.clear();
-        search.query(i, row);
-        for (const auto& c : row) buf.push_back(c.j);
-      }
+      appendRow(i, buf, row);
       nl.offset[size_t(i) + 1] = Index(buf.size() - first);
       // Row sorted by j: insertion sort of the indices alone. The cloud is in cell order and the cells are
       // scanned in order, so a row comes out nearly sorted and this is close to one pass.

@@ -9,6 +9,13 @@
 
 namespace sph {
 
+namespace {
+// Rows from which a level's loops use threads; below, a level fits in cache and a parallel region costs more than
+// it saves. The split into halves does not depend on it, so neither do the bits.
+constexpr Eigen::Index kParallelRows = 4000;
+int halvesThreads(Eigen::Index n) { return n > kParallelRows ? std::min(2, omp_get_max_threads()) : 1; }
+} // namespace
+
 ParallelVCycle::ParallelVCycle(std::vector<Matrix> coarse, std::vector<Matrix> interpolation,
                                const Eigen::MatrixXd& coarsestDense)
     : coarse_(std::move(coarse)), interpolation_(std::move(interpolation)) {
@@ -65,7 +72,7 @@ void ParallelVCycle::sweep(const Matrix& A, const Smoother& s, const Eigen::Vect
   const int* nnz = A.innerNonZeroPtr();
   const double* b = f.data();
   const double* w = s.inverseL1.data();
-#pragma omp parallel for schedule(static, 1) num_threads(n > 4000 ? std::min(2, omp_get_max_threads()) : 1)
+#pragma omp parallel for schedule(static, 1) num_threads(halvesThreads(n))
   for (int part = 0; part < 2; ++part) {
     const Eigen::Index lo = part == 0 ? 0 : s.half, hi = part == 0 ? s.half : n;
     double* y = part == 0 ? x.data() : copy.data();
@@ -93,7 +100,7 @@ void ParallelVCycle::cycle(int level, const Eigen::VectorXd& f, Eigen::VectorXd&
   sweep(A, s, f, x, copy, true);
   Eigen::VectorXd& r = residual_[size_t(level)];
   r.resize(n);
-  const bool parallel = n > 4000;
+  const bool parallel = n > kParallelRows;
 #pragma omp parallel for schedule(static) if (parallel)
   for (Eigen::Index i = 0; i < n; ++i) {
     double v = f[i];
@@ -108,7 +115,7 @@ void ParallelVCycle::cycle(int level, const Eigen::VectorXd& f, Eigen::VectorXd&
   fc.setZero(P.cols());
   upper.setZero(P.cols());
   const Eigen::Index half = s.half;
-#pragma omp parallel for schedule(static, 1) num_threads(parallel ? std::min(2, omp_get_max_threads()) : 1)
+#pragma omp parallel for schedule(static, 1) num_threads(halvesThreads(n))
   for (int part = 0; part < 2; ++part) {
     double* sum = part == 0 ? fc.data() : upper.data();
     for (Eigen::Index i = part == 0 ? 0 : half; i < (part == 0 ? half : n); ++i)

@@ -67,7 +67,7 @@ TEST(PressurePreconditioner, AmgIterationsStayNearlyFlatUnderRefinement) {
   EXPECT_GE(ilutFine, 2 * ilutCoarse) << ilutCoarse << " -> " << ilutFine; // control: ilut grows ~ with m
 }
 
-// The same matrix with the diagonal first in every row (hypre's layout, which amg uses without a copy).
+// The same matrix with the diagonal first in every row (hypre's layout).
 PpeMatrix diagonalFirst(const PpeMatrix& A) {
   PpeMatrix D = A;
   for (Index i = 0; i < D.rows(); ++i) {
@@ -88,8 +88,8 @@ TEST(PressurePreconditioner, AmgTakesEachStepsMatrixInEitherRowLayout) {
   auto columnOrder = makePressurePreconditioner("amg", 0), hypreOrder = makePressurePreconditioner("amg", 0);
   columnOrder->compute(A);
   hypreOrder->compute(Af);
-  const int itersCopy = bicgstabIterations(A, *columnOrder), itersView = bicgstabIterations(Af, *hypreOrder);
-  EXPECT_LE(std::abs(itersCopy - itersView), 1) << itersCopy << " against " << itersView;
+  const int itersColumn = bicgstabIterations(A, *columnOrder), itersHypre = bicgstabIterations(Af, *hypreOrder);
+  EXPECT_LE(std::abs(itersColumn - itersHypre), 1) << itersColumn << " against " << itersHypre;
   // a later step: a nearby matrix with another pattern, as the particles move (diagonal couplings added, as an
   // M-matrix: negative off-diagonals, the diagonal raised by as much)
   std::vector<Eigen::Triplet<double>> t;

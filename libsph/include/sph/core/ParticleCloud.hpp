@@ -102,7 +102,7 @@ public:
   void permute(const std::vector<Index>& order) {
     SPH_CHECK(Index(order.size()) == size(), "permutation of " << order.size() << " for " << size() << " particles");
     const Index n = size();
-    std::vector<double> scratch(size_t(n) * size_t(std::max(D, 1)));
+    std::vector<double> scratch(size_t(n) * size_t(D)); // the widest field has D columns
     auto reorder = [&](auto& a) {
       const Index c = a.cols();
       Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>> b(scratch.data(), n, c);

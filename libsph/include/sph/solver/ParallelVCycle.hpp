@@ -46,6 +46,7 @@ public:
   Eigen::VectorXd apply(const Eigen::VectorXd& f) const; // x ~ A_0^{-1} f: one cycle from x = 0
 
   int levels() const { return int(coarse_.size()) + 1; }
+  Eigen::Index finestRows() const { return interpolation_.empty() ? coarsest_.rows() : interpolation_[0].rows(); }
 
 private:
   struct Smoother {            // a level's l1 row norms and the split
