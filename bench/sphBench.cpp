@@ -550,7 +550,7 @@ template <int D> void benchIsph(const Options& o, const Registry& reg, double si
       u(i, 0) = -std::cos(twoPi * x) * std::sin(twoPi * y);
       u(i, 1) = std::sin(twoPi * x) * std::cos(twoPi * y);
     }
-    IsphSolver<D> solver(reg, s, cloud, std::vector<char>(size_t(n), 1), std::vector<Vec<D>>(size_t(n), Vec<D>::Zero()));
+    IsphSolver<D> solver(reg, s, cloud, Boundaries<D>::allFluid(n));
     auto t0 = clk::now();
     const StepInfo warm = solver.step();
     const double warmSec = seconds(t0, clk::now());

@@ -8,6 +8,8 @@
 #include "sph/solver/PressurePreconditioner.hpp"
 #include "sph/io/Case.hpp"
 
+#include "sph/boundary/BoundaryConditionTable.hpp"
+
 #include "sph/io/Geometry.hpp"
 #include "sph/io/YamlSchema.hpp"
 
@@ -33,8 +35,8 @@ const std::vector<std::string>& operatorKindNames() {
   static const std::vector<std::string> n{"interpolation", "gradient", "laplacian", "hessian"};
   return n;
 }
-const std::vector<std::string>& markerTypeNames() {
-  static const std::vector<std::string> n{"fluid", "wall", "lid", "inlet", "outlet", "probe"};
+const std::vector<std::string>& regionTypeNames() {
+  static const std::vector<std::string> n{"box", "file", "circle", "annulus", "sphere", "cylinder"};
   return n;
 }
 
@@ -167,6 +169,31 @@ Schema schemesSchema() {
   return s;
 }
 
+// A boundary-condition parameter: a number or a list of numbers, of the declared length when the dimension is known.
+Spec::Check boundaryParameterCheck(const BoundaryParameter& p, int dim) {
+  return [p, dim](const YAML::Node& v, const ErrorLocation& where, Errors& errors) {
+    std::vector<double> values;
+    double x = 0;
+    bool ok = true;
+    if (v.IsScalar()) {
+      ok = yaml::parseDouble(v, x);
+      values.push_back(x);
+    } else if (v.IsSequence()) {
+      for (const auto& e : v) {
+        ok = ok && yaml::parseDouble(e, x);
+        values.push_back(x);
+      }
+    } else {
+      ok = false;
+    }
+    const int n = dim ? parameterLength(p, dim) : -1;
+    if (!ok) errors.emplace_back(where, "expected a number or a list of numbers, got " + yaml::describeNode(v));
+    else if (n > 0 && int(values.size()) != n)
+      errors.emplace_back(where, "expected " + std::to_string(n) + (n == 1 ? " number" : " numbers") + ", got " +
+                                     std::to_string(values.size()));
+  };
+}
+
 Schema geometrySchema(int dim) {
   const int n = dim == 0 ? -1 : dim;
   Schema domain;
@@ -180,17 +207,38 @@ Schema geometrySchema(int dim) {
       .optional("seed", Spec::integer().atLeast(0), 0, "random seed");
   Schema region;
   region.required("name", Spec::string(), "region name")
-      .optional("type", Spec::oneOf({"box", "file"}), "box", "box lattice or particle file")
+      .optional("type", Spec::oneOf(regionTypeNames()), "box",
+                "box lattice, particle file, or a shape filled by rings (circle, annulus; 2D) or shells (sphere) "
+                "of spacing dx, or a cylinder along z (3D)")
       .optional("min", Spec::listOf(Spec::number()).length(n), "box lower corner")
       .optional("max", Spec::listOf(Spec::number()).length(n), "box upper corner")
       .optional("file", Spec::string(), "particle file (CSV or .vtp), relative to the case directory")
       .optional("marker", Spec::string(), "fluid", "marker name of the particles")
       .optional("disorder", Spec::mapping(disorder), "random displacement of the particles")
-      .optional("layers", Spec::integer().atLeast(0), "box: keep only this many outer layers (default 0 = filled)");
+      .optional("layers", Spec::integer().atLeast(0),
+                "box: keep only this many outer layers (default 0 = filled); wall shapes: wall layers along the "
+                "surface (required; at least one kernel support radius thick)")
+      .optional("centre", Spec::listOf(Spec::number()).length(n), "circle, annulus, sphere, cylinder: centre")
+      .optional("radius", Spec::number(), "circle, sphere, cylinder: radius of the surface")
+      .optional("inner", Spec::number(), "annulus: inner radius")
+      .optional("outer", Spec::number(), "annulus: outer radius")
+      .optional("extent", Spec::listOf(Spec::number()).length(2), "cylinder: [zmin, zmax] along its axis (z)")
+      .optional("fluid", Spec::oneOf({"inside", "outside"}),
+                "wall shapes: the side of the surface the fluid is on (inside: a container, outside: an obstacle)");
   Schema marker;
-  marker.required("type", Spec::oneOf(markerTypeNames()), "marker type")
-      .optional("id", Spec::integer().atLeast(0), "marker id (default: auto, fluid = 0)")
-      .optional("value", Spec::listOf(Spec::number()), "boundary value, e.g. a lid velocity");
+  marker.required("type", Spec::oneOf(markerTypeNames()), "fluid, or the boundary-condition model of these particles")
+      .optional("id", Spec::integer().atLeast(0), "marker id (default: auto, fluid = 0)");
+  // Every parameter a model declares is a key (checked against the marker's own model in extractGeometry).
+  std::set<std::string> declared;
+  for (const auto& e : boundaryConditions())
+    for (const auto& p : e.info.parameters) {
+      if (!declared.insert(p.name).second) continue;
+      std::string models;
+      for (const auto& f : boundaryConditions())
+        for (const auto& q : f.info.parameters)
+          if (q.name == p.name) models += (models.empty() ? "" : ", ") + f.info.name;
+      marker.optional(p.name, Spec::any().check(boundaryParameterCheck(p, dim)), models + ": " + p.description);
+    }
   Schema s;
   s.required("spacing", Spec::number().greaterThan(0), "particle spacing dx")
       .required("domain", Spec::mapping(domain), "domain box")
@@ -460,10 +508,35 @@ void extractGeometry(MapView m, const std::string& caseDir, int dim, GeometrySet
     const MapView mv{it->second, m.file, m.keyOf("markers") + "." + it->first.Scalar()};
     Marker mk;
     mk.name = it->first.Scalar();
-    mk.type = enumIndex(markerTypeNames(), mv.str("type", "fluid"), MarkerType::Fluid);
-    mk.value = mv.nums("value");
+    mk.type = mv.str("type", "fluid");
     mk.where = yaml::locate(it->first, m.file, mv.key);
     if (mk.where.line == 0) mk.where = yaml::locate(markers, m.file, mv.key);
+    // the model's parameters (the schema checked types and lengths; here: that the model declares them)
+    const BoundaryConditionEntry* model = findBoundaryCondition(mk.type);
+    if (mv.node.IsMap())
+      for (auto p = mv.node.begin(); p != mv.node.end(); ++p) {
+        const std::string key = p->first.Scalar();
+        if (key == "type" || key == "id") continue;
+        std::vector<std::string> valid;
+        bool known = false;
+        if (model)
+          for (const auto& q : model->info.parameters) {
+            valid.push_back(q.name);
+            known = known || q.name == key;
+          }
+        if (!known) {
+          if (model || mk.isFluid())
+            errors.emplace_back(mv.where(key), "key '" + key + "' is not a parameter of " +
+                                                   (model ? "boundary condition '" + mk.type + "'" : std::string("a fluid marker")),
+                                valid.empty() ? std::string("it has none") : "valid: " + yaml::joinNames(valid));
+          continue;
+        }
+        std::vector<double> values;
+        double x = 0;
+        if (p->second.IsScalar() && yaml::parseDouble(p->second, x)) values.push_back(x);
+        else values = mv.nums(key);
+        mk.parameters[key] = values;
+      }
     mk.id = -1;
     long long id;
     if (yaml::parseInt(mv.get("id"), id)) {
@@ -498,7 +571,7 @@ void extractGeometry(MapView m, const std::string& caseDir, int dim, GeometrySet
     if (!r.node.IsMap()) continue;
     Region reg;
     reg.name = r.str("name", "region" + std::to_string(i));
-    reg.type = r.str("type", "box") == "file" ? RegionType::File : RegionType::Box;
+    reg.type = enumIndex(regionTypeNames(), r.str("type", "box"), RegionType::Box);
     reg.where = yaml::locate(r.node, r.file, r.key);
     reg.whereMin = r.where("min");
     reg.whereMax = r.where("max");
@@ -507,6 +580,13 @@ void extractGeometry(MapView m, const std::string& caseDir, int dim, GeometrySet
     reg.min = r.nums("min");
     reg.max = r.nums("max");
     reg.layers = int(r.integer("layers", 0));
+    reg.whereLayers = r.where("layers");
+    reg.centre = r.nums("centre");
+    reg.radius = r.num("radius", 0.0);
+    reg.inner = r.num("inner", 0.0);
+    reg.outer = r.num("outer", 0.0);
+    reg.hasFluidSide = r.has("fluid");
+    reg.fluidInside = r.str("fluid", "inside") == "inside";
     if (r.has("name") && !names.insert(reg.name).second)
       errors.emplace_back(r.where("name"), "duplicate region name '" + reg.name + "'");
     if (r.has("disorder")) {
@@ -518,8 +598,64 @@ void extractGeometry(MapView m, const std::string& caseDir, int dim, GeometrySet
     if (mk == g.markers.end())
       errors.emplace_back(reg.whereMarker, "marker '" + reg.marker + "' is not defined", "valid: " + yaml::joinNames(markerNames));
     else reg.markerId = mk->id;
+    const bool wallRegion = mk != g.markers.end() && !mk->isFluid();
 
-    if (reg.type == RegionType::Box) {
+    // keys that belong to other region types
+    const bool shape = reg.type != RegionType::Box && reg.type != RegionType::File;
+    auto refuse = [&](const char* key, const std::string& why) {
+      if (r.has(key)) errors.emplace_back(r.where(key), std::string("key '") + key + "' is not valid for a " + r.str("type", "box") + " region", why);
+    };
+    const std::string typeName = r.str("type", "box");
+    if (!shape)
+      for (const char* k : {"centre", "radius", "inner", "outer", "extent", "fluid"}) refuse(k, "it belongs to the shapes circle, annulus, sphere and cylinder");
+    if (shape) {
+      for (const char* k : {"min", "max", "file"}) refuse(k, "a shape is given by centre and radius");
+      if (reg.type != RegionType::Annulus) {
+        refuse("inner", "only an annulus has an inner and outer radius");
+        refuse("outer", "only an annulus has an inner and outer radius");
+      } else {
+        refuse("radius", "an annulus has inner and outer radii");
+      }
+      if (reg.type != RegionType::Cylinder) refuse("extent", "only a cylinder has an extent along its axis");
+      const int wantDim = reg.type == RegionType::Sphere || reg.type == RegionType::Cylinder ? 3 : 2;
+      if (dim && dim != int(wantDim))
+        errors.emplace_back(r.where("type"), "a " + typeName + " region needs a " + std::to_string(int(wantDim)) +
+                                                 "D case, this one is " + std::to_string(dim) + "D",
+                            wantDim == 3 ? "in 2D use circle or annulus" : "in 3D use sphere or cylinder");
+      if (!r.has("centre")) errors.emplace_back(r.where("centre"), "missing required key 'centre'", "required for a " + typeName + " region");
+      reg.whereShape = r.where(reg.type == RegionType::Annulus ? "outer" : "radius");
+      if (reg.type == RegionType::Annulus) {
+        for (const char* k : {"inner", "outer"})
+          if (!r.has(k)) errors.emplace_back(r.where(k), std::string("missing required key '") + k + "'", "required for an annulus");
+        if (r.has("inner") && r.has("outer") && !(reg.inner >= 0 && reg.outer > reg.inner))
+          errors.emplace_back(reg.whereShape, "annulus '" + reg.name + "' has no inside: inner " + formatNumber(reg.inner) +
+                                                  ", outer " + formatNumber(reg.outer), "need 0 <= inner < outer");
+        if (wallRegion) errors.emplace_back(r.where("type"), "an annulus region cannot be a wall (its two surfaces face opposite ways)",
+                                            "make each wall a circle region with layers and fluid: inside or outside");
+      } else {
+        if (!r.has("radius")) errors.emplace_back(r.where("radius"), "missing required key 'radius'", "required for a " + typeName + " region");
+        else if (!(reg.radius > 0))
+          errors.emplace_back(reg.whereShape, typeName + " '" + reg.name + "' has no inside: radius " + formatNumber(reg.radius),
+                              "the radius must be > 0");
+      }
+      if (reg.type == RegionType::Cylinder) {
+        const auto e = r.nums("extent");
+        if (!r.has("extent")) errors.emplace_back(r.where("extent"), "missing required key 'extent'", "[zmin, zmax] of the cylinder");
+        else if (e.size() == 2 && !(e[1] > e[0]))
+          errors.emplace_back(r.where("extent"), "cylinder '" + reg.name + "' has no inside: extent [" + formatNumber(e[0]) + ", " +
+                                                     formatNumber(e[1]) + "]", "need zmin < zmax");
+        else if (e.size() == 2) { reg.min = {e[0]}; reg.max = {e[1]}; }
+      }
+      if (wallRegion && reg.type != RegionType::Annulus) {
+        if (reg.layers <= 0) errors.emplace_back(reg.whereLayers, "missing required key 'layers'", "a wall " + typeName + " needs its number of wall layers");
+        if (!reg.hasFluidSide)
+          errors.emplace_back(r.where("fluid"), "missing required key 'fluid'",
+                              "inside (the wall is a container around the fluid) or outside (an obstacle in it)");
+      } else if (!wallRegion) {
+        if (r.has("layers")) refuse("layers", "a fluid " + typeName + " is filled");
+        if (r.has("fluid")) refuse("fluid", "only a wall shape has a fluid side");
+      }
+    } else if (reg.type == RegionType::Box) {
       for (const char* k : {"min", "max"})
         if (!r.has(k)) errors.emplace_back(r.where(k), std::string("missing required key '") + k + "'", "required for a box region");
       if (r.has("file")) errors.emplace_back(reg.whereFile, "key 'file' is not valid for a box region", "use type: file");
@@ -629,6 +765,23 @@ void extractSample(MapView m, const std::string& caseDir, SampleSettings& s, Err
 
 } // namespace
 
+// Wall layers (isph): a wall region given by its layer count must be at least one kernel support radius thick,
+// or fluid particles next to it have truncated support and their mirror points lack sources.
+void checkWallLayers(const Case& c, Errors& errors) {
+  const double support = kernelSupport(c.schemes.kernel) * c.schemes.hOverDx; // in units of dx
+  for (const auto& reg : c.geometry.regions) {
+    const auto mk = std::find_if(c.geometry.markers.begin(), c.geometry.markers.end(),
+                                 [&](const Marker& x) { return x.name == reg.marker; });
+    if (mk == c.geometry.markers.end() || mk->isFluid() || reg.layers <= 0) continue;
+    if (double(reg.layers) < support - 1e-9)
+      errors.emplace_back(reg.whereLayers, "wall region '" + reg.name + "' is " + std::to_string(reg.layers) +
+                                               " layers thick, thinner than the kernel support radius " +
+                                               formatNumber(support) + " dx (" + c.schemes.kernelName + ", hOverDx " +
+                                               formatNumber(c.schemes.hOverDx) + ")",
+                          "use layers: " + std::to_string(int(std::ceil(support - 1e-9))) + " or more");
+  }
+}
+
 // ---- loadCase ---------------------------------------------------------------------------------------------
 
 Case loadCase(const std::string& dir) {
@@ -677,6 +830,11 @@ Case loadCase(const std::string& dir) {
   if (geometry) {
     const size_t before = errors.size();
     extractGeometry({*geometry, c.path(kGeometryFile), "geometry"}, dir, dim, c.geometry, errors);
+    geometryErrors += errors.size() - before;
+  }
+  if (geometry && geometryErrors == 0 && c.control.application == Application::Isph) {
+    const size_t before = errors.size();
+    checkWallLayers(c, errors);
     geometryErrors += errors.size() - before;
   }
   if (geometry && geometryErrors == 0 && dim) {

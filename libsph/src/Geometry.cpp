@@ -4,6 +4,7 @@
 #include "sph/io/ParticleFile.hpp"
 #include "sph/neighbours/CoincidentParticles.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <random>
@@ -50,6 +51,120 @@ template <int D> struct Footprint {
 };
 
 std::atomic<Index> gParticleLimit{100'000'000};
+
+// ---- shapes: rings (2D), shells (3D) and stacked rings (cylinder) of spacing dx ------------------------------
+//
+// A ring of radius r carries N = round(2 pi r / dx) particles (at least 1), each of volume 2 pi r dx / N (its
+// share of the annulus r +- dx/2); odd rings are turned by half a step so that rings do not line up radially.
+// A shell of radius r carries N = round(4 pi r^2 / dx^2) particles on a Fibonacci lattice, each of volume
+// 4 pi r^2 dx / N. Filled shapes are rings at R - (k + 1/2) dx; wall layers at R + (k + 1/2) dx (container) or
+// R - (k + 1/2) dx (obstacle).
+
+// Radii of the layers of a shape region, innermost first or outermost first (order does not matter).
+std::vector<double> layerRadii(const Region& reg, double dx) {
+  std::vector<double> r;
+  const double R = reg.radius;
+  if (reg.type == RegionType::Annulus) {
+    const auto n = latticeCells(reg.outer - reg.inner, dx);
+    for (Index k = 0; n && k < *n; ++k) r.push_back(reg.inner + (double(k) + 0.5) * dx);
+  } else if (reg.layers > 0) { // a wall shape
+    for (int k = 0; k < reg.layers; ++k) {
+      const double rk = reg.fluidInside ? R + (k + 0.5) * dx : R - (k + 0.5) * dx;
+      if (rk > 0) r.push_back(rk);
+    }
+  } else { // filled
+    const auto n = latticeCells(R, dx);
+    for (Index k = 0; n && k < *n; ++k) r.push_back(R - (double(k) + 0.5) * dx);
+  }
+  return r;
+}
+
+// Positions and volumes of generated particles.
+template <int D> struct ShapePoints {
+  std::vector<Vec<D>> x;
+  std::vector<double> volume;
+};
+
+template <int D> void appendRing(ShapePoints<D>& out, const Vec<D>& centre, double r, double z, double dx, bool turn) {
+  const Index n = std::max<Index>(1, Index(std::llround(2 * M_PI * r / dx)));
+  const double v = 2 * M_PI * r * dx / double(n) * (D == 3 ? dx : 1.0);
+  for (Index j = 0; j < n; ++j) {
+    const double a = 2 * M_PI * (double(j) + (turn ? 0.5 : 0.0)) / double(n);
+    Vec<D> p = centre;
+    p[0] += r * std::cos(a);
+    p[1] += r * std::sin(a);
+    if constexpr (D == 3) p[2] = z;
+    out.x.push_back(p);
+    out.volume.push_back(v);
+  }
+}
+
+template <int D> void appendShell(ShapePoints<D>& out, const Vec<D>& centre, double r, double dx) {
+  const Index n = std::max<Index>(1, Index(std::llround(4 * M_PI * r * r / (dx * dx))));
+  const double v = 4 * M_PI * r * r * dx / double(n), golden = M_PI * (3 - std::sqrt(5.0));
+  for (Index j = 0; j < n; ++j) {
+    const double z = 1 - (2 * double(j) + 1) / double(n), rho = std::sqrt(std::max(0.0, 1 - z * z)), a = golden * double(j);
+    Vec<D> p = centre;
+    p[0] += r * rho * std::cos(a);
+    p[1] += r * rho * std::sin(a);
+    if constexpr (D == 3) p[2] += r * z;
+    out.x.push_back(p);
+    out.volume.push_back(v);
+  }
+}
+
+// The particles of a shape region (rings, shells or stacked rings), or an error.
+template <int D> ParticleCloud<D> shapeParticles(const Region& reg, double dx, std::vector<UserError>& errors) {
+  ParticleCloud<D> out;
+  ShapePoints<D> pts;
+  const Vec<D> centre = toVec<D>(reg.centre);
+  const bool filled = reg.layers <= 0;
+  if (filled && reg.type != RegionType::Annulus && !latticeCells(reg.radius, dx)) {
+    errors.emplace_back(reg.whereShape, "radius " + formatNumber(reg.radius) + " is not a multiple of spacing " + formatNumber(dx),
+                        "a filled shape is made of rings dx apart");
+    return out;
+  }
+  if (reg.type == RegionType::Annulus && !latticeCells(reg.outer - reg.inner, dx)) {
+    errors.emplace_back(reg.whereShape, "annulus width " + formatNumber(reg.outer - reg.inner) + " is not a multiple of spacing " +
+                                            formatNumber(dx), "the annulus is made of rings dx apart");
+    return out;
+  }
+  const std::vector<double> radii = layerRadii(reg, dx);
+  if (reg.type == RegionType::Sphere) {
+    for (double r : radii) appendShell<D>(pts, centre, r, dx);
+  } else if (reg.type == RegionType::Cylinder) {
+    const auto nz = latticeCells(reg.max[0] - reg.min[0], dx);
+    if (!nz) {
+      errors.emplace_back(reg.where, "cylinder length " + formatNumber(reg.max[0] - reg.min[0]) + " is not a multiple of spacing " +
+                                         formatNumber(dx));
+      return out;
+    }
+    for (Index j = 0; j < *nz; ++j)
+      for (size_t k = 0; k < radii.size(); ++k)
+        appendRing<D>(pts, centre, radii[k], reg.min[0] + (double(j) + 0.5) * dx, dx, (k + size_t(j)) % 2 == 1);
+  } else {
+    for (size_t k = 0; k < radii.size(); ++k) appendRing<D>(pts, centre, radii[k], 0.0, dx, k % 2 == 1);
+  }
+  out.resize(Index(pts.x.size()));
+  for (size_t i = 0; i < pts.x.size(); ++i) {
+    out.setX(Index(i), pts.x[i]);
+    out.volume[Index(i)] = pts.volume[i];
+    out.marker[i] = reg.markerId;
+  }
+  return out;
+}
+
+// Closest point of a shape region's surface to x (a circle or cylinder: radial in the plane of the axis).
+template <int D> Vec<D> shapeSurfacePoint(const Region& reg, const Vec<D>& x) {
+  const Vec<D> c = toVec<D>(reg.centre);
+  Vec<D> r = x - c;
+  if (reg.type == RegionType::Cylinder) r[D - 1] = 0;
+  const double len = r.norm();
+  if (!(len > 0)) return x; // on the axis: no direction (not generated: wall layers lie at r >= dx/2)
+  Vec<D> b = c + (reg.radius / len) * r;
+  if (reg.type == RegionType::Cylinder) b[D - 1] = x[D - 1];
+  return b;
+}
 
 // "(0.05, 0.15)"
 template <int D> std::string formatPoint(const Vec<D>& p) {
@@ -156,7 +271,7 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
       // markers) sit in layers outside it, so only fluid regions must lie inside.
       bool fluidRegion = true;
       for (const auto& m : g.markers)
-        if (m.name == reg.marker) fluidRegion = m.type == MarkerType::Fluid;
+        if (m.name == reg.marker) fluidRegion = m.isFluid();
       for (int k = 0; k < D && ok && fluidRegion; ++k) {
         if (lo[k] < domain.lo[k] - tol) {
           errors.emplace_back(reg.whereMin, "region '" + reg.name + "' extends outside the domain: min[" + std::to_string(k) +
@@ -201,6 +316,28 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
         part = std::move(full);
       }
       footprint = fp;
+    } else if (reg.type != RegionType::File) {
+      const size_t before = errors.size();
+      part = shapeParticles<D>(reg, dx, errors);
+      if (errors.size() != before) continue;
+      bool fluidRegion = true;
+      for (const auto& m : g.markers)
+        if (m.name == reg.marker) fluidRegion = m.isFluid();
+      if (fluidRegion) { // the fluid lies inside the domain (its faces are walls unless periodic)
+        bool inside = true;
+        for (Index i = 0; i < part.size() && inside; ++i)
+          for (int k = 0; k < D; ++k)
+            if (part.x(i)[k] < domain.lo[k] - tol || part.x(i)[k] > domain.hi[k] + tol) inside = false;
+        if (!inside) {
+          errors.emplace_back(reg.where, "region '" + reg.name + "' extends outside the domain box", "enlarge geometry.domain");
+          continue;
+        }
+      }
+      if (!(double(part.size()) + double(site.size()) <= double(particleLimit()))) {
+        errors.emplace_back(reg.where, "region '" + reg.name + "' would make the geometry more than the limit of " +
+                                           std::to_string(particleLimit()) + " particles", "check geometry.spacing");
+        break;
+      }
     } else {
       ParticleFileOptions opt;
       opt.defaultVolume = std::pow(dx, D);
@@ -289,6 +426,26 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
     cloud.setX(Index(i), pos[i]);
     cloud.volume[Index(i)] = vol[i];
     cloud.marker[i] = mark[i];
+  }
+  // Wall particles carry the closest point of the boundary surface: of their shape, or (box and file regions)
+  // of the domain box's non-periodic faces. Fluid particles carry their own position.
+  std::map<int, bool> wallId;
+  for (const auto& m : g.markers) wallId[m.id] = !m.isFluid();
+  bool anyWall = false;
+  for (int m : mark) anyWall = anyWall || wallId[m];
+  if (anyWall) {
+    auto& bp = cloud.vector("boundaryPoint");
+    for (size_t i = 0; i < site.size(); ++i) {
+      Vec<D> b = pos[i];
+      const Region& reg = g.regions[size_t(regionOf[i])];
+      if (wallId[mark[i]]) {
+        if (reg.type != RegionType::Box && reg.type != RegionType::File) b = shapeSurfacePoint<D>(reg, pos[i]);
+        else
+          for (int k = 0; k < D; ++k)
+            if (!domain.periodic[size_t(k)]) b[k] = std::clamp(b[k], domain.lo[k], domain.hi[k]);
+      }
+      bp.row(Index(i)) = b.transpose();
+    }
   }
   return cloud;
 }

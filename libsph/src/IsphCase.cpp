@@ -1,5 +1,6 @@
 // The `isph` application (see sph/solver/IsphCase.hpp).
 #include "sph/solver/IsphCase.hpp"
+#include "sph/boundary/BoundaryConditionTable.hpp"
 #include "sph/core/Version.hpp"
 #include "sph/io/Checkpoint.hpp"
 #include "sph/io/Geometry.hpp"
@@ -127,6 +128,8 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     if (saved.size() != cloud.size())
       throw UserError(source + ": " + std::to_string(saved.size()) + " particles, the case builds " +
                       std::to_string(cloud.size()), "the geometry changed; run without --restart");
+    if (cloud.hasVector("boundaryPoint") && !saved.hasVector("boundaryPoint")) // walls do not move
+      saved.vector("boundaryPoint") = cloud.vector("boundaryPoint");
     cloud = std::move(saved);
     log << "restart: from " << path << " (libsph " << ck.header.libsphVersion << ")\n";
     resumed = std::move(ck);
@@ -137,22 +140,19 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     if (!old.empty()) log << "isph: removed " << old.size() << " checkpoints of an earlier run (use --restart to continue one)\n";
   }
 
-  // fluid / wall roles from the marker types
-  std::vector<char> isFluid(size_t(cloud.size()));
-  std::vector<Vec<D>> wallVelocity(size_t(cloud.size()), Vec<D>::Zero());
-  double wallSpeed = 0;
-  for (Index i = 0; i < cloud.size(); ++i) {
-    const Marker* m = markerById(c, cloud.marker[size_t(i)]);
-    const bool fluid = !m || m->type == MarkerType::Fluid;
-    isFluid[size_t(i)] = fluid;
-    if (!fluid && m->value.size() == size_t(D)) {
-      for (int d = 0; d < D; ++d) wallVelocity[size_t(i)][d] = m->value[size_t(d)];
-      wallSpeed = std::max(wallSpeed, wallVelocity[size_t(i)].norm());
-    } else if (!fluid && !m->value.empty()) {
-      throw UserError(m->where, "marker '" + m->name + "' value must have " + std::to_string(D) + " components (a wall velocity)");
-    }
+  // Boundary conditions: one model per wall marker, named by its type (sph/boundary/BoundaryConditionTable.hpp).
+  Boundaries<D> boundaries;
+  boundaries.modelOf.assign(size_t(cloud.size()), -1);
+  std::map<int, int> modelOfMarker;
+  for (const auto& m : c.geometry.markers) {
+    if (m.isFluid()) continue;
+    modelOfMarker[m.id] = int(boundaries.models.size());
+    boundaries.models.push_back(makeBoundaryCondition<D>(m.type, m.parameters));
+    boundaries.names.push_back(m.name + " (" + m.type + ")");
   }
-  const Index nFluid = std::count(isFluid.begin(), isFluid.end(), 1);
+  for (Index i = 0; i < cloud.size(); ++i)
+    if (auto it = modelOfMarker.find(cloud.marker[size_t(i)]); it != modelOfMarker.end()) boundaries.modelOf[size_t(i)] = it->second;
+  const Index nFluid = std::count(boundaries.modelOf.begin(), boundaries.modelOf.end(), -1);
 
   IsphSettings<D> s;
   s.density = c.physics.density;
@@ -185,11 +185,12 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   s.maxShift = c.solver.shifting.maxShift;
   s.viscousNumber = c.solver.viscousNumber;
   s.projectionTheta = c.solver.projectionTheta;
-  s.referenceVelocity = c.solver.referenceVelocity > 0 ? c.solver.referenceVelocity : wallSpeed;
+  s.referenceVelocity = c.solver.referenceVelocity; // 0: the solver takes the largest wall speed
   s.domain = domainBox<D>(c);
-  const double Uref = s.referenceVelocity;
 
-  IsphSolver<D> solver(reg, s, cloud, isFluid, wallVelocity);
+  IsphSolver<D> solver(reg, s, cloud, std::move(boundaries));
+  const double Uref = solver.referenceVelocity();
+  const std::vector<char>& isFluid = solver.isFluid();
   solver.setTime(c.control.startTime, 0);
   const double t0 = c.control.startTime, tEnd = c.control.endTime;
   const double writeEvery = c.control.writeInterval ? *c.control.writeInterval : (tEnd - t0);

@@ -200,8 +200,11 @@ template <int D> struct IsphSolver<D>::Impl {
   // fluid, walls and wallVelocity are in cell order. Identity when reordering is off.
   std::vector<Index> order, inverseOrder; // inverseOrder[order[k]] = k
   std::vector<char> fluid;
-  std::vector<Index> walls;           // indices (cell order) of wall particles
-  std::vector<Vec<D>> wallVelocity;
+  std::vector<Index> walls;           // indices (cell order) of wall particles; k-th wall particle = wall slot k
+  std::vector<Vec<D>> mirror;         // per wall slot: its mirror point 2 b - x
+  std::vector<Vec<D>> wallAcceleration; // per wall slot: a(b) of its model (pressure condition)
+  std::vector<WallPoints<D>> wallPoints; // per model: the wall particles it owns (cell order)
+  std::vector<std::vector<size_t>> wallSlots; // per model: the wall slot of each owned particle
   Eigen::VectorXd pressureGuess;      // warm start: the last solution, extrapolated linearly in time
   Eigen::VectorXd lastPressure;       // the last PPE solution
   double lastDt = 0;
@@ -212,12 +215,17 @@ template <int D> struct IsphSolver<D>::Impl {
 };
 
 template <int D>
-IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<D>& cloud, std::vector<char> isFluid,
-                          std::vector<Vec<D>> wallVelocity)
-    : impl_(std::make_unique<Impl>()), s_(std::move(s)), cloud_(cloud), isFluid_(std::move(isFluid)),
-      wallVelocity_(std::move(wallVelocity)) {
-  SPH_CHECK(Index(isFluid_.size()) == cloud_.size(), "fluid mask size");
-  SPH_CHECK(Index(wallVelocity_.size()) == cloud_.size(), "wall velocity size");
+IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<D>& cloud, Boundaries<D> boundaries)
+    : impl_(std::make_unique<Impl>()), s_(std::move(s)), cloud_(cloud), boundaries_(std::move(boundaries)) {
+  SPH_CHECK(Index(boundaries_.modelOf.size()) == cloud_.size(), "boundary model index size");
+  isFluid_.resize(size_t(cloud_.size()));
+  for (size_t i = 0; i < isFluid_.size(); ++i) {
+    const int m = boundaries_.modelOf[i];
+    SPH_CHECK(m < int(boundaries_.models.size()), "boundary model index " << m);
+    isFluid_[i] = m < 0;
+  }
+  SPH_CHECK(std::all_of(isFluid_.begin(), isFluid_.end(), [](char f) { return f; }) || cloud_.hasVector("boundaryPoint"),
+            "wall particles without the field boundaryPoint");
   impl_->ppeLaplacian = reg.make<D>(s_.ppeLaplacian, OperatorKind::Laplacian, s_.ppeParameters);
   impl_->sameLaplacian = s_.viscousLaplacian == s_.ppeLaplacian && s_.viscousParameters == s_.ppeParameters;
   if (!impl_->sameLaplacian)
@@ -226,6 +234,15 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
   std::vector<Index> identity(size_t(cloud_.size()));
   std::iota(identity.begin(), identity.end(), Index(0));
   useOrder(std::move(identity));
+  // wall velocities in the caller's order (time step), and the reference velocity they imply
+  wallVelocity_.assign(size_t(cloud_.size()), Vec<D>::Zero());
+  double wallSpeed = 0;
+  for (const auto& w : impl_->wallPoints)
+    for (size_t k = 0; k < w.size(); ++k) {
+      wallVelocity_[size_t(w.particle[k])] = w.velocity[k];
+      wallSpeed = std::max(wallSpeed, w.velocity[k].norm());
+    }
+  if (!(s_.referenceVelocity > 0)) s_.referenceVelocity = wallSpeed;
   cloud_.vector("velocity");
   cloud_.scalar("pressure");
   if (s_.shifting) cloud_.vector("shift");
@@ -261,7 +278,13 @@ template <int D> std::vector<std::string> IsphSolver<D>::activeModules() const {
   if (s_.reorderParticles) m.push_back("cellOrder");
   m.push_back("neighbours");
   m.push_back("stencils(" + s_.ppeLaplacian + ", " + s_.gradient + ")");
-  if (!impl_->walls.empty()) m.push_back("walls(mirror ties in PPE, no-slip extension)");
+  if (!impl_->walls.empty()) {
+    std::string w = "walls(mirror ties in PPE;";
+    for (size_t j = 0; j < boundaries_.models.size(); ++j)
+      w += " " + (j < boundaries_.names.size() ? boundaries_.names[j] : std::to_string(j)) + ": " +
+           std::to_string(impl_->wallPoints[j].size());
+    m.push_back(w + ")");
+  }
   m.push_back(s_.viscosity > 0 ? "predictor(viscous: " + s_.viscousLaplacian + ")" : "predictor(inviscid)");
   if (s_.bodyForce.squaredNorm() > 0) m.push_back("bodyForce");
   m.push_back(std::string("ppe(") + (usesGmres() ? "GMRES(" + std::to_string(s_.ppeRestart) + ")" : std::string("BiCGSTAB")) + "+" +
@@ -310,7 +333,6 @@ template <int D> StepInfo IsphSolver<D>::step() {
   auto& p = X.scalar("pressure");
   const auto& fluid = im.fluid;
   const auto& walls = im.walls;
-  const auto& wallVelocity = im.wallVelocity;
 
   // 1. neighbours and stencils
   auto nl = buildNeighbourList<D>(X, s_.domain, {s_.kernel, h, s_.backend, &fluid, im.lastPairCount}); // no wall rows
@@ -335,24 +357,25 @@ template <int D> StepInfo IsphSolver<D>::step() {
   }
   nl.releasePairGeometry();
 
-  // 2. wall mirror ties
-  std::vector<Vec<D>> mirror(walls.size());
-  for (size_t k = 0; k < walls.size(); ++k) {
-    Vec<D> m = X.x(walls[k]);
-    for (int d = 0; d < D; ++d) {
-      if (s_.domain.periodic[d]) continue;
-      if (m[d] < s_.domain.lo[d]) m[d] = 2 * s_.domain.lo[d] - m[d];
-      else if (m[d] > s_.domain.hi[d]) m[d] = 2 * s_.domain.hi[d] - m[d];
-    }
-    mirror[k] = m;
-  }
+  // 2. wall mirror ties (the mirror points are fixed: see useOrder)
+  const std::vector<Vec<D>>& mirror = im.mirror;
   const auto ties = buildPointInterpolation<D>(X, s_.domain, fluid, mirror, s_.kernel, h);
-  auto extend = [&](typename ParticleCloud<D>::VectorField& v) { // no-slip: v_w = 2 U_w - v(m(w))
+  std::vector<Vec<D>> mirrorVelocity(walls.size()), modelIn, modelOut;
+  auto extend = [&](typename ParticleCloud<D>::VectorField& v) { // each model from v(m(w))
 #pragma omp parallel for schedule(static)
     for (size_t k = 0; k < walls.size(); ++k) {
       Vec<D> vm = Vec<D>::Zero();
       for (Index q = ties.offset[k]; q < ties.offset[k + 1]; ++q) vm += ties.weight[size_t(q)] * v.row(ties.source[size_t(q)]).transpose();
-      v.row(walls[k]) = (2.0 * wallVelocity[size_t(walls[k])] - vm).transpose();
+      mirrorVelocity[k] = vm;
+    }
+    for (size_t j = 0; j < boundaries_.models.size(); ++j) {
+      const auto& wp = im.wallPoints[j];
+      const auto& slots = im.wallSlots[j];
+      modelIn.resize(wp.size());
+      modelOut.resize(wp.size());
+      for (size_t k = 0; k < wp.size(); ++k) modelIn[k] = mirrorVelocity[slots[k]];
+      boundaries_.models[j]->extendVelocity(wp, modelIn, modelOut);
+      for (size_t k = 0; k < wp.size(); ++k) v.row(wp.particle[k]) = modelOut[k].transpose();
     }
   };
   extend(u);
@@ -388,7 +411,11 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // algebraic multigrid needs); wall tie rows are scaled by the mean fluid diagonal so that all rows have the
   // same magnitude.
   const PpeSystem sys = assemblePpe(lapP, fluid, walls, ties, div, rho / (theta * dt),
-                                    [&](size_t k) { return rho * s_.bodyForce.dot(X.x(walls[k]) - mirror[k]); }, X.volume);
+                                    [&](size_t k) {
+                                      const Vec<D> f = s_.bodyForce - im.wallAcceleration[k];
+                                      return rho * f.dot(X.x(walls[k]) - mirror[k]);
+                                    },
+                                    X.volume);
   const Eigen::VectorXd& b = sys.b;
   const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.fluidDiagonal};
   info.timings.ppeAssembly = since(t);
@@ -558,14 +585,33 @@ template <int D> void IsphSolver<D>::useOrder(std::vector<Index> order) {
   im.order = std::move(order);
   const size_t n = im.order.size();
   im.fluid.resize(n);
-  im.wallVelocity.resize(n);
   im.walls.clear();
   im.inverseOrder.resize(n);
   for (size_t k = 0; k < n; ++k) im.inverseOrder[size_t(im.order[k])] = Index(k);
   for (size_t k = 0; k < n; ++k) {
     im.fluid[k] = isFluid_[size_t(im.order[k])];
-    im.wallVelocity[k] = wallVelocity_[size_t(im.order[k])];
     if (!im.fluid[k]) im.walls.push_back(Index(k));
+  }
+  // Wall particles in cell order, grouped by model. The cloud is in the caller's order here (between steps).
+  const size_t models = boundaries_.models.size();
+  im.wallPoints.assign(models, WallPoints<D>{});
+  im.wallSlots.assign(models, {});
+  im.mirror.resize(im.walls.size());
+  im.wallAcceleration.resize(im.walls.size());
+  for (size_t k = 0; k < im.walls.size(); ++k) {
+    const Index i = im.order[size_t(im.walls[k])]; // caller's index
+    const int j = boundaries_.modelOf[size_t(i)];
+    const Vec<D> x = cloud_.x(i), b = cloud_.vector("boundaryPoint").row(i).transpose();
+    im.mirror[k] = 2 * b - x;
+    auto& wp = im.wallPoints[size_t(j)];
+    wp.particle.push_back(im.walls[k]);
+    wp.position.push_back(x);
+    wp.boundaryPoint.push_back(b);
+    im.wallSlots[size_t(j)].push_back(k);
+  }
+  for (size_t j = 0; j < models; ++j) {
+    boundaries_.models[j]->setUp(im.wallPoints[j]);
+    for (size_t q = 0; q < im.wallSlots[j].size(); ++q) im.wallAcceleration[im.wallSlots[j][q]] = im.wallPoints[j].acceleration[q];
   }
   im.preconditionerAge = std::max<long>(im.preconditionerAge, s_.ppePreconditionerInterval); // rows reordered
 }

@@ -46,7 +46,156 @@ std::string unknownMessage(const std::string& what, const std::string& word, con
   return m;
 }
 
+// ---- tab indentation (checkIndentation) -------------------------------------------------------------------
+
+bool isBlank(char c) { return c == ' ' || c == '\t'; }
+
+// What carries over from one line to the next: an unclosed quoted scalar or flow collection.
+struct LineScan {
+  char quote = 0; // '"' or '\'' while inside a quoted scalar
+  int flow = 0;   // depth of open '[' / '{'
+};
+
+// Whether position i of `s` (a line without its indentation) can begin a node, so that a quote or a '|' there
+// is an indicator rather than part of a plain scalar: the line start, after '[' '{' (or ',' in flow), after a
+// ':' '-' '?' indicator and white space, after "---", or after a tag or anchor that itself begins a node.
+bool beginsNode(const std::string& s, size_t i, bool inFlow) {
+  size_t k = i;
+  while (k > 0 && isBlank(s[k - 1])) --k;
+  if (k == 0) return true;
+  const bool spaced = k < i;
+  const char c = s[k - 1];
+  if (c == '[' || c == '{' || (c == ',' && inFlow)) return true;
+  if (c == ':') return spaced || inFlow;
+  if (!spaced) return false;
+  if (c == '-' && k == 3 && s.compare(0, 3, "---") == 0) return true;
+  if (c == '-' || c == '?') return k == 1 || isBlank(s[k - 2]);
+  size_t t = k;
+  while (t > 0 && !isBlank(s[t - 1])) --t;
+  return (s[t] == '!' || s[t] == '&') && beginsNode(s, t, inFlow);
+}
+
+// Scan one line's content (without its indentation), updating the quote / flow state; returns the length of
+// the content before a comment.
+size_t scanLine(const std::string& s, LineScan& st) {
+  for (size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (st.quote == '"') {
+      if (c == '\\') ++i;
+      else if (c == '"') st.quote = 0;
+      continue;
+    }
+    if (st.quote == '\'') {
+      if (c == '\'' && i + 1 < s.size() && s[i + 1] == '\'') ++i; // '' is an escaped quote
+      else if (c == '\'') st.quote = 0;
+      continue;
+    }
+    if (c == '#' && (i == 0 || isBlank(s[i - 1]))) return i;
+    if ((c == '"' || c == '\'') && beginsNode(s, i, st.flow > 0)) st.quote = c;
+    else if ((c == '[' || c == '{') && (st.flow > 0 || beginsNode(s, i, false))) ++st.flow;
+    else if ((c == ']' || c == '}') && st.flow > 0) --st.flow;
+  }
+  return s.size();
+}
+
+// If the content `s` (comment already cut) ends in a block scalar header ("|", ">-", "|2", ...), its explicit
+// indentation digit (0 when auto-detected) and the column of the header's node (after any tag/anchor);
+// std::nullopt otherwise.
+struct BlockHeader {
+  int indent = 0;
+  size_t node = 0;
+};
+std::optional<BlockHeader> blockHeader(const std::string& s) {
+  size_t end = s.size();
+  while (end > 0 && isBlank(s[end - 1])) --end;
+  size_t t = end;
+  while (t > 0 && !isBlank(s[t - 1])) --t;
+  if (t == end || (s[t] != '|' && s[t] != '>') || end - t > 3) return std::nullopt;
+  BlockHeader h;
+  bool chomp = false;
+  for (size_t i = t + 1; i < end; ++i) {
+    const char c = s[i];
+    if ((c == '+' || c == '-') && !chomp) chomp = true;
+    else if (c >= '1' && c <= '9' && h.indent == 0) h.indent = c - '0';
+    else return std::nullopt;
+  }
+  if (!beginsNode(s, t, false)) return std::nullopt;
+  // Step back over tags and anchors that belong to the same node ("key: !!str |").
+  h.node = t;
+  for (;;) {
+    size_t k = h.node;
+    while (k > 0 && isBlank(s[k - 1])) --k;
+    size_t b = k;
+    while (b > 0 && !isBlank(s[b - 1])) --b;
+    if (b == k || (s[b] != '!' && s[b] != '&')) break;
+    h.node = b;
+  }
+  return h;
+}
+
+// The indentation n of the node that holds a block scalar whose header ends the line (content `s`, indented
+// by `indent` columns): the key's column for "key: |", the last '-'/'?' for "- |", -1 for "--- |", and one
+// less than the line's indentation for a header alone on its line (its parent is on an earlier line).
+int blockParentIndent(const std::string& s, int indent, size_t headerNode) {
+  if (s.compare(0, 3, "---") == 0 && (s.size() == 3 || isBlank(s[3]))) return -1;
+  size_t p = 0;
+  int lastIndicator = -1;
+  while (p < s.size() && (s[p] == '-' || s[p] == '?' || s[p] == ':') && (p + 1 == s.size() || isBlank(s[p + 1]))) {
+    lastIndicator = int(p);
+    ++p;
+    while (p < s.size() && isBlank(s[p])) ++p;
+  }
+  if (headerNode > p) return indent + int(p);
+  return lastIndicator >= 0 ? indent + lastIndicator : indent - 1;
+}
+
 } // namespace
+
+bool checkIndentation(const std::string& text, const std::string& file, Errors& errors) {
+  const size_t before = errors.size();
+  LineScan st;
+  bool inBlock = false; // inside a block scalar's content
+  int blockParent = 0;  // ... whose parent node is indented this much
+  int blockIndent = -1; // ... and whose content is indented this much (-1: not yet seen)
+  size_t pos = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0; // a UTF-8 byte order mark is no column
+  for (int lineNo = 1; pos < text.size(); ++lineNo) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos, end - pos);
+    pos = end + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    size_t ws = 0;
+    while (ws < line.size() && isBlank(line[ws])) ++ws;
+    if (ws == line.size()) continue; // whitespace only: no indentation to speak of
+    int spaces = 0;
+    while (spaces < int(line.size()) && line[size_t(spaces)] == ' ') ++spaces;
+    if (inBlock) {
+      // Block scalar content keeps whatever follows its indentation, tabs included.
+      if (blockIndent < 0 && spaces > blockParent) {
+        blockIndent = spaces;
+        continue;
+      }
+      if (blockIndent >= 0 && spaces >= blockIndent) continue;
+      inBlock = false;
+    }
+    const bool continued = st.quote != 0 || st.flow > 0; // leading white space of a flow line is separation
+    if (!continued && line[ws] != '#') {
+      const size_t tab = line.find('\t');
+      if (tab < ws)
+        errors.emplace_back(ErrorLocation{file, lineNo, int(tab) + 1, {}}, "tab used for indentation",
+                            "YAML forbids tabs; use spaces");
+    }
+    const std::string content = line.substr(ws);
+    const std::string code = content.substr(0, scanLine(content, st));
+    if (continued || st.quote != 0 || st.flow > 0) continue;
+    if (const auto h = blockHeader(code)) {
+      inBlock = true;
+      blockParent = blockParentIndent(code, int(ws), h->node);
+      blockIndent = h->indent > 0 ? blockParent + h->indent : -1;
+    }
+  }
+  return errors.size() == before;
+}
 
 ErrorLocation locate(const YAML::Node& node, const std::string& file, const std::string& key) {
   ErrorLocation w;
@@ -68,8 +217,11 @@ std::optional<YAML::Node> loadYamlFile(const std::string& path, Errors& errors) 
     errors.emplace_back(ErrorLocation{path, 0, 0, {}}, "cannot read file");
     return std::nullopt;
   }
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!checkIndentation(text.str(), path, errors)) return std::nullopt;
   try {
-    YAML::Node n = YAML::Load(in);
+    YAML::Node n = YAML::Load(text.str());
     if (n.IsNull() || !n.IsDefined()) n = YAML::Node(YAML::NodeType::Map);
     return n;
   } catch (const YAML::Exception& e) {

@@ -106,9 +106,9 @@ TEST(CaseTest, ValidCaseLoads) {
   const auto markers = markerTable(c);
   ASSERT_EQ(markers.size(), 2u);
   EXPECT_EQ(markers.at("fluid").id, 0);
-  EXPECT_EQ(markers.at("fluid").type, MarkerType::Fluid);
+  EXPECT_EQ(markers.at("fluid").type, "fluid");
   EXPECT_EQ(markers.at("wall").id, 1);
-  EXPECT_EQ(markers.at("wall").type, MarkerType::Wall);
+  EXPECT_EQ(markers.at("wall").type, "wall");
 
   EXPECT_DOUBLE_EQ(c.physics.density, 1.0);
   EXPECT_EQ(c.physics.bodyForce, (std::vector<double>{0.0, 0.0}));
@@ -504,4 +504,42 @@ TEST(CaseTest, ParticleLimitIsAdjustable) {
                                       "would make the geometry 100 particles at spacing 0.1, more than the limit of 99");
   setParticleLimit(saved);
   EXPECT_EQ(buildParticles<2>(loadCase(caseDir("base"))).size(), 100);
+}
+
+// ---- boundary conditions and wall shapes ------------------------------------------------------------------
+
+TEST(CaseTest, MarkerTypeWithoutAModelIsRefused) {
+  const UserError e = expectOnlyError("markerTypeInlet", "constant/geometry.yaml", 15, 11, "geometry.markers.intake.type",
+                                      "unknown value 'inlet'");
+  EXPECT_NE(std::string(e.what()).find("valid: fluid, wall, lid, slipWall"), std::string::npos) << e.what();
+}
+
+TEST(CaseTest, MarkerParameterTheModelDoesNotDeclareIsRefused) {
+  expectOnlyError("markerParameterOfOtherModel", "constant/geometry.yaml", 14, 22, "geometry.markers.wall.angularVelocity",
+                  "not a parameter of boundary condition 'slipWall'");
+}
+
+TEST(CaseTest, ShapeWithoutAnInsideIsRefused) {
+  expectOnlyError("circleWithoutInside", "constant/geometry.yaml", 11, 60, "geometry.regions[1].radius",
+                  "circle 'post' has no inside: radius 0");
+}
+
+TEST(CaseTest, WallLayerThinnerThanTheSupportRadiusIsRefused) {
+  const UserError e = expectOnlyError("thinWallLayer", "constant/geometry.yaml", 6, 74, "geometry.regions[0].layers",
+                                      "thinner than the kernel support radius 2.6 dx");
+  EXPECT_NE(std::string(e.what()).find("use layers: 3 or more"), std::string::npos) << e.what();
+}
+
+TEST(CaseTest, TaylorCouetteMarkersNameTheirModelsAndParameters) {
+  const Case c = loadCase(std::string(SPH_SOURCE_DIR) + "/cases/taylorCouette");
+  const auto markers = markerTable(c);
+  EXPECT_EQ(markers.at("inner").type, "wall");
+  EXPECT_EQ(markers.at("inner").parameters.at("angularVelocity"), std::vector<double>{1.0});
+  EXPECT_EQ(markers.at("inner").parameters.at("centre"), (std::vector<double>{0.0, 0.0}));
+  EXPECT_TRUE(markers.at("outer").parameters.empty());
+  ASSERT_EQ(c.geometry.regions.size(), 3u);
+  EXPECT_EQ(c.geometry.regions[0].type, RegionType::Circle);
+  EXPECT_FALSE(c.geometry.regions[0].fluidInside);
+  EXPECT_TRUE(c.geometry.regions[1].fluidInside);
+  EXPECT_EQ(c.geometry.regions[2].type, RegionType::Annulus);
 }

@@ -36,7 +36,7 @@ Case makeCase(int dim, double dx, std::vector<double> lo, std::vector<double> hi
   c.geometry.domainMin = std::move(lo);
   c.geometry.domainMax = std::move(hi);
   c.geometry.periodic.assign(size_t(dim), false);
-  c.geometry.markers = {Marker{"fluid", 0, MarkerType::Fluid, {}, {}}, Marker{"wall", 1, MarkerType::Wall, {}, {}}};
+  c.geometry.markers = {Marker{"fluid", 0, "fluid", {}, {}}, Marker{"wall", 1, "wall", {}, {}}};
   c.geometry.where = ErrorLocation{"geometry.yaml", 5, 1, "geometry.regions"};
   return c;
 }
@@ -260,4 +260,107 @@ TEST(GeometryTest, VtpImport) {
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_NE(std::string(errors[0].what()).find("point 2: particle outside the domain: x = 0.5"), std::string::npos)
       << errors[0].what();
+}
+
+// ---- shapes: rings, shells, stacked rings; boundary points of wall particles ----------------------------------
+
+namespace {
+Region shapeRegion(const std::string& name, RegionType type, std::vector<double> centre, int markerId) {
+  Region r;
+  r.name = name;
+  r.type = type;
+  r.centre = std::move(centre);
+  r.markerId = markerId;
+  r.marker = markerId == 0 ? "fluid" : "wall";
+  return r;
+}
+} // namespace
+
+TEST(GeometryTest, AnnulusRingsFillItsAreaExactly) {
+  Case c = makeCase(2, 0.05, {-2, -2}, {2, 2});
+  Region a = shapeRegion("fluid", RegionType::Annulus, {0, 0}, 0);
+  a.inner = 1;
+  a.outer = 2;
+  c.geometry.regions.push_back(a);
+  const ParticleCloud<2> p = buildParticles<2>(c);
+  // sum over rings of 2 pi r_k dx = pi (R2^2 - R1^2) (each ring is the annulus r_k +- dx/2)
+  EXPECT_NEAR(p.volume.sum(), M_PI * 3, 1e-12);
+  const Eigen::VectorXd r = p.position.rowwise().norm();
+  EXPECT_NEAR(r.minCoeff(), 1.025, 1e-12);
+  EXPECT_NEAR(r.maxCoeff(), 1.975, 1e-12);
+  EXPECT_NEAR(p.volume.mean(), 0.05 * 0.05, 0.05 * 0.05 * 0.01); // about dx^2 per particle
+  EXPECT_FALSE(p.hasVector("boundaryPoint")); // no wall particles
+}
+
+TEST(GeometryTest, CircleWallsCarryTheirClosestSurfacePointAndMirrorIntoTheFluid) {
+  for (bool container : {true, false}) {
+    Case c = makeCase(2, 0.1, {-1, -1}, {1, 1});
+    Region w = shapeRegion("wall", RegionType::Circle, {0.2, -0.1}, 1);
+    w.radius = 0.7;
+    w.layers = 3;
+    w.fluidInside = container;
+    c.geometry.regions.push_back(w);
+    const ParticleCloud<2> p = buildParticles<2>(c);
+    ASSERT_TRUE(p.hasVector("boundaryPoint"));
+    const Vec<2> centre(0.2, -0.1);
+    const auto& b = p.vector("boundaryPoint");
+    for (Index i = 0; i < p.size(); ++i) {
+      const Vec<2> x = p.x(i), bi = b.row(i).transpose(), m = 2 * bi - x;
+      const double r = (x - centre).norm();
+      EXPECT_NEAR((bi - centre).norm(), 0.7, 1e-12);
+      EXPECT_NEAR((m - centre).norm(), 1.4 - r, 1e-12); // the mirror lies at 2 R - r
+      if (container) EXPECT_GT(r, 0.7);                 // wall outside, fluid inside
+      else EXPECT_LT(r, 0.7);
+      EXPECT_NEAR(std::abs(r - 0.7) / 0.1 - std::floor(std::abs(r - 0.7) / 0.1), 0.5, 1e-9); // layers (k + 1/2) dx
+    }
+  }
+}
+
+TEST(GeometryTest, BoxWallsAreMirroredThroughTheDomainFacesAndCorners) {
+  Case c = makeCase(2, 0.1, {0, 0}, {1, 1});
+  Region shell = boxRegion("walls", {-0.3, -0.3}, {1.3, 1.3}, 1);
+  shell.layers = 3;
+  c.geometry.regions.push_back(shell);
+  c.geometry.regions.push_back(boxRegion("water", {0, 0}, {1, 1}));
+  const ParticleCloud<2> p = buildParticles<2>(c);
+  const auto& b = p.vector("boundaryPoint");
+  for (Index i = 0; i < p.size(); ++i) {
+    const Vec<2> x = p.x(i), bi = b.row(i).transpose();
+    if (p.marker[size_t(i)] == 0) {
+      EXPECT_EQ(bi, x);
+      continue;
+    }
+    for (int d = 0; d < 2; ++d) EXPECT_EQ(bi[d], std::clamp(x[d], 0.0, 1.0)); // a corner particle: the corner
+  }
+}
+
+TEST(GeometryTest, SphereShellsAndCylinderRings) {
+  Case c = makeCase(3, 0.1, {-1, -1, -1}, {1, 1, 1});
+  Region s = shapeRegion("ball", RegionType::Sphere, {0, 0, 0}, 0);
+  s.radius = 0.5;
+  c.geometry.regions.push_back(s);
+  const ParticleCloud<3> ball = buildParticles<3>(c);
+  // shells r_k = (k + 1/2) dx, n = R/dx: sum 4 pi r_k^2 dx = 4 pi (R^3/3 - R dx^2/12) (the midpoint rule)
+  EXPECT_NEAR(ball.volume.sum(), 4 * M_PI * (0.125 / 3 - 0.5 * 0.01 / 12), 1e-12);
+  EXPECT_LE(ball.position.rowwise().norm().maxCoeff(), 0.45 + 1e-12);
+
+  Case k = makeCase(3, 0.1, {-1, -1, 0}, {1, 1, 1});
+  k.geometry.periodic = {false, false, true};
+  Region cyl = shapeRegion("pipe", RegionType::Cylinder, {0, 0, 0}, 1);
+  cyl.radius = 0.5;
+  cyl.layers = 3;
+  cyl.fluidInside = true;
+  cyl.min = {0};
+  cyl.max = {1};
+  k.geometry.regions.push_back(cyl);
+  const ParticleCloud<3> pipe = buildParticles<3>(k);
+  const auto& b = pipe.vector("boundaryPoint");
+  for (Index i = 0; i < pipe.size(); ++i) {
+    EXPECT_NEAR(b.row(i).head<2>().norm(), 0.5, 1e-12);
+    EXPECT_EQ(b(i, 2), pipe.position(i, 2)); // radial: the same height
+  }
+  std::vector<double> z(pipe.position.col(2).data(), pipe.position.col(2).data() + pipe.size());
+  std::sort(z.begin(), z.end());
+  z.erase(std::unique(z.begin(), z.end(), [](double a, double c) { return std::abs(a - c) < 1e-12; }), z.end());
+  EXPECT_EQ(z.size(), 10u); // (k + 1/2) dx along the axis
 }

@@ -16,6 +16,7 @@
 // The resolved configuration (defaults filled in) is kept as YAML text and written by writeResolvedConfig.
 // Initial/analytic fields are muparser expressions in x, y, z, t; evaluateField fills them on a cloud.
 #pragma once
+#include "sph/boundary/BoundaryCondition.hpp"
 #include "sph/core/Error.hpp"
 #include "sph/core/ParticleCloud.hpp"
 #include "sph/kernels/Kernels.hpp"
@@ -83,19 +84,21 @@ struct SchemeSettings {
   std::vector<OperatorTask> operators;
 };
 
-enum class MarkerType { Fluid, Wall, Lid, Inlet, Outlet, Probe };
-const std::vector<std::string>& markerTypeNames(); // "fluid", "wall", "lid", "inlet", "outlet", "probe"
-
-// A named boundary set (geometry.markers). "fluid" always exists (id 0 unless given another id).
+// A named boundary set (geometry.markers). "fluid" always exists (id 0 unless given another id). Every other
+// type names a boundary-condition model (sph/boundary/BoundaryConditionTable.hpp), whose declared parameters
+// the marker may give.
 struct Marker {
   std::string name;
   int id = 0;
-  MarkerType type = MarkerType::Fluid;
-  std::vector<double> value; // e.g. a lid velocity; may be empty
+  std::string type = "fluid";
+  BoundaryValues parameters; // e.g. value: a lid velocity
   ErrorLocation where;
+  bool isFluid() const { return type == "fluid"; }
 };
 
-enum class RegionType { Box, File };
+// box and file (any dimension); circle and annulus (2D); sphere and cylinder (3D, the cylinder's axis along z)
+enum class RegionType { Box, File, Circle, Annulus, Sphere, Cylinder };
+const std::vector<std::string>& regionTypeNames(); // in the order of RegionType
 
 struct Disorder {
   double epsilon = 0.0;      // displacement amplitude in units of dx, in [0, 0.5]
@@ -112,8 +115,16 @@ struct Region {
   std::string marker = "fluid";
   int markerId = 0;
   std::optional<Disorder> disorder;
-  int layers = 0;               // box: > 0 keeps only the outer `layers` lattice layers (a wall shell)
-  ErrorLocation where, whereMin, whereMax, whereFile, whereMarker;
+  int layers = 0;               // box: > 0 keeps only the outer `layers` lattice layers (a wall shell);
+                                // shapes: the number of wall layers along the surface
+  // circle, sphere, cylinder: centre and radius; annulus: inner and outer radius; cylinder: min/max give the
+  // extent along z (the axis). A wall shape region lies on the side of its surface away from the fluid:
+  // fluidInside (a container) or not (an obstacle).
+  std::vector<double> centre;
+  double radius = 0, inner = 0, outer = 0;
+  bool fluidInside = true;
+  bool hasFluidSide = false;
+  ErrorLocation where, whereMin, whereMax, whereFile, whereMarker, whereLayers, whereShape;
 };
 
 // constant/geometry.yaml

@@ -11,7 +11,8 @@
 // (user values keep their source marks, defaults are appended). Errors are `file:line:col: key.path: msg`
 // with 1-based line/column from yaml-cpp's 0-based marks.
 //
-// loadYamlFile turns a missing file or a YAML syntax error into the same kind of located error.
+// loadYamlFile turns a missing file, a tab used for indentation or a YAML syntax error into the same kind of
+// located error.
 #pragma once
 #include "sph/core/Error.hpp"
 
@@ -32,9 +33,18 @@ using Errors = std::vector<UserError>;
 // 1-based location of a node (line/column 0 when the node carries no mark).
 ErrorLocation locate(const YAML::Node& node, const std::string& file, const std::string& key);
 
-// Parse a YAML file. On a syntax error or unreadable file, appends a located error and returns nullopt.
-// An empty file yields an empty mapping.
+// Parse a YAML file. On an unreadable file, a tab used for indentation (checkIndentation) or a syntax error,
+// appends located errors and returns nullopt. An empty file yields an empty mapping.
 std::optional<YAML::Node> loadYamlFile(const std::string& path, Errors& errors);
+
+// YAML forbids tabs in indentation, and yaml-cpp accepts some tab-indented text (or reports it as an unrelated
+// syntax error). Appends one error per line of `text` whose leading whitespace holds a tab, at that tab's
+// 1-based line:column: `file:line:col: tab used for indentation (YAML forbids tabs; use spaces)`. Still accepted,
+// as YAML allows: tabs after the first non-blank character (inside a value, between a key and its value, in a
+// comment), whitespace-only lines, comment-only lines (`\t# note`), the content of block scalars (`|`, `>`)
+// after their indentation, and the continuation lines of an unclosed quoted scalar or flow collection.
+// Returns true when no error was appended.
+bool checkIndentation(const std::string& text, const std::string& file, Errors& errors);
 
 // Strict scalar conversions (whole string must parse; numbers must be finite). Return false on failure.
 bool parseBool(const YAML::Node& n, bool& out);

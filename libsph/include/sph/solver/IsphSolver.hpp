@@ -7,15 +7,16 @@
 //      the order is renewed on the preconditioner's refresh schedule (every ppePreconditionerInterval steps)
 //   1. neighbour list; stencils of the chosen models (PPE Laplacian, viscous Laplacian, corrected gradient), of the
 //      fluid rows only (a wall row of the PPE is a mirror tie, and no operator is applied at a wall particle)
-//   2. wall ties: each wall particle w has a mirror point m(w) in the fluid (reflection of x_w in every wall
-//      direction it lies beyond; a corner particle is reflected through the corner); MLS weights psi_wk from
-//      fluid particles give  phi(m(w)) = sum_k psi_wk phi_k  (PointInterpolation, linear-exact)
-//   3. no-slip extension: u_w = 2 U_w - u(m(w)) (U_w the wall's velocity), so the velocity field extended into
-//      the wall is antisymmetric about it and takes the wall value on the wall
+//   2. wall ties: each wall particle w has a mirror point m(w) = 2 b_w - x_w in the fluid, b_w its closest
+//      point on the boundary surface (sph/boundary/BoundaryCondition.hpp); MLS weights psi_wk from fluid
+//      particles give  phi(m(w)) = sum_k psi_wk phi_k  (PointInterpolation, linear-exact)
+//   3. velocity extension by each wall's boundary-condition model, e.g. no-slip u_w = 2 U(b_w) - u(m(w)), so
+//      the velocity field extended into the wall is antisymmetric about it and takes the wall value on the wall
 //   4. predictor   u*_i = u_i + dt (nu lap u_i + g)                                  (fluid rows)
 //   5. PPE         sum_k a_ik (p_k - p_i) = rho/(theta dt) div w*_i,  w* = u + theta (u* - u)  (fluid rows;
 //                  a = PPE stencil; theta = projectionTheta, 1 by default, so that w* = u*)
-//                  p_w - sum_k psi_wk p_k = rho g . (x_w - m(w))                        (wall rows: dp/dn = rho g.n)
+//                  p_w - sum_k psi_wk p_k = rho (g - a(b_w)) . (x_w - m(w))   (wall rows: dp/dn = rho (g - a).n,
+//                  a the wall's acceleration, e.g. centripetal on a rotating cylinder)
 //      assembled in one sparse matrix, solved by BiCGSTAB or GMRES + ilu0, ILUT or AMG (refreshed every few steps)
 //      from a warm start (ppeWarmStart: the last two pressures extrapolated, the last one, or their mean).
 //      Rows sum to zero, so the constant is the null space: the zero-mean constraint closes the system
@@ -30,6 +31,7 @@
 //                  |dr_i| <= maxShift dx; then u_i += dr_i . grad u_i, p_i += dr_i . grad p_i
 // Step modules that a case does not need (shifting off, no body force, no viscosity) are not run.
 #pragma once
+#include "sph/boundary/BoundaryCondition.hpp"
 #include "sph/operators/Operator.hpp"
 #include "sph/plugin/Registry.hpp"
 #include "sph/solver/KrylovSolver.hpp"
@@ -62,7 +64,21 @@ template <int D> struct IsphSettings {
   int ppePreconditionerInterval = 10; // steps between preconditioner refreshes (also when iterations double)
   bool shifting = true;
   double shiftA = 2.0, shiftR = 0.2, shiftN = 4.0, maxShift = 0.1;
-  Box<D> domain; // walls are the non-periodic faces of this box
+  Box<D> domain; // periodic directions; a fluid particle that leaves the box through a face is put back
+};
+
+// The wall particles of a scene and their models: modelOf[i] indexes `models` for a wall particle, -1 for a
+// fluid one. Wall particles need the cloud's vector field "boundaryPoint" (their closest boundary point).
+template <int D> struct Boundaries {
+  std::vector<std::unique_ptr<BoundaryCondition<D>>> models;
+  std::vector<std::string> names; // per model, for the log (the marker type)
+  std::vector<int> modelOf;
+  // All particles fluid (a periodic box).
+  static Boundaries allFluid(Index n) {
+    Boundaries b;
+    b.modelOf.assign(size_t(n), -1);
+    return b;
+  }
 };
 
 struct StepTimings {
@@ -88,10 +104,9 @@ struct StepInfo {
 
 template <int D> class IsphSolver {
 public:
-  // cloud: all particles; its vector field "velocity" is the initial velocity; wallVelocity[i] is used for
-  // particles with isFluid[i] == 0.
-  IsphSolver(const Registry& registry, IsphSettings<D> settings, ParticleCloud<D>& cloud, std::vector<char> isFluid,
-             std::vector<Vec<D>> wallVelocity);
+  // cloud: all particles; its vector field "velocity" is the initial velocity. A referenceVelocity of 0 in the
+  // settings becomes the largest wall speed.
+  IsphSolver(const Registry& registry, IsphSettings<D> settings, ParticleCloud<D>& cloud, Boundaries<D> boundaries);
   ~IsphSolver();
 
   StepInfo step();
@@ -105,6 +120,7 @@ public:
   // Velocity of every particle with walls holding their no-slip extension (for probes and output).
   const ParticleCloud<D>& cloud() const { return cloud_; }
   double smoothingLength() const { return s_.hOverDx * s_.dx; }
+  double referenceVelocity() const { return s_.referenceVelocity; }
   bool usesGmres() const { return s_.ppeSolver == KrylovSolver::Gmres; } // after resolving Auto
 
   // Restart (sph/io/Checkpoint.hpp). Besides the cloud, one step hands the next: time, step count, the PPE
@@ -132,7 +148,8 @@ private:
   IsphSettings<D> s_;
   ParticleCloud<D>& cloud_;
   std::vector<char> isFluid_;
-  std::vector<Vec<D>> wallVelocity_;
+  Boundaries<D> boundaries_;
+  std::vector<Vec<D>> wallVelocity_; // per particle (caller's order): U(b) of a wall particle, for the time step
   double time_ = 0;
   long step_ = 0;
 };

@@ -1,0 +1,24 @@
+# Radial probes across the gap against the analytic solution u_theta = A r + B / r (A = -1/3, B = 4/3) and its
+# pressure p = rho (A^2 r^2 / 2 + 2 A B ln r - B^2 / (2 r^2)), shifted to zero mean over the annulus as the solver's.
+# Deviations are divided by omega R1 = 1 (the reference velocity: the largest wall speed).
+lines:
+  - name: u_theta_east        # theta = 0: u_theta = u_y
+    start: [1, 0]
+    end: [2, 0]
+    points: 41
+    field: velocity
+    component: 1
+    reference: {file: constant/analytic_utheta.csv, axis: 0}
+  - name: u_theta_north       # theta = 90 degrees: u_theta = -u_x
+    start: [0, 1]
+    end: [0, 2]
+    points: 41
+    field: velocity
+    component: 0
+    reference: {file: constant/analytic_utheta.csv, axis: 1, valueScale: -1}
+  - name: pressure_east
+    start: [1, 0]
+    end: [2, 0]
+    points: 41
+    field: pressure
+    reference: {file: constant/analytic_pressure.csv, axis: 0}

@@ -1,0 +1,43 @@
+// The boundary-condition table: every model a marker type can name, with its description and parameters,
+// declared once (libsph/src/boundary/BoundaryConditionTable.cpp, one line per model). The case schema takes the
+// valid marker types and their keys from it, `sphRun --help-case` and `--list-plugins` describe it, and the
+// ISPH application builds a marker's model from it.
+#pragma once
+#include "sph/boundary/BoundaryCondition.hpp"
+
+#include <functional>
+
+namespace sph {
+
+struct BoundaryConditionInfo {
+  std::string name;        // the marker type, as written in constant/geometry.yaml
+  std::string description; // one line
+  std::vector<BoundaryParameter> parameters;
+};
+
+struct BoundaryConditionEntry {
+  BoundaryConditionInfo info;
+  std::function<std::unique_ptr<BoundaryCondition<2>>(const BoundaryValues&)> make2;
+  std::function<std::unique_ptr<BoundaryCondition<3>>(const BoundaryValues&)> make3;
+};
+
+// An entry whose factories construct Model<2> / Model<3> from the marker's values; Model<D>::parameters()
+// declares the parameters.
+template <template <int> class Model> BoundaryConditionEntry boundaryConditionEntry(std::string name, std::string description) {
+  BoundaryConditionEntry e;
+  e.info = {std::move(name), std::move(description), Model<2>::parameters()};
+  e.make2 = [](const BoundaryValues& v) { return std::unique_ptr<BoundaryCondition<2>>(new Model<2>(v)); };
+  e.make3 = [](const BoundaryValues& v) { return std::unique_ptr<BoundaryCondition<3>>(new Model<3>(v)); };
+  return e;
+}
+
+// All models, in declaration order.
+const std::vector<BoundaryConditionEntry>& boundaryConditions();
+// The entry of `name`, or nullptr.
+const BoundaryConditionEntry* findBoundaryCondition(const std::string& name);
+// Marker types: "fluid" followed by every model name.
+std::vector<std::string> markerTypeNames();
+// The model of marker type `name` (which must be in the table; the case loader has checked it).
+template <int D> std::unique_ptr<BoundaryCondition<D>> makeBoundaryCondition(const std::string& name, const BoundaryValues& values);
+
+} // namespace sph
