@@ -13,6 +13,7 @@
 // --check-output reads the newest checkpoint and every file listed in VTK/*.pvd back (after a crash or kill -9).
 // Exit codes: 0 success (also after a requested stop), 1 bad input or failed health check (every problem
 // printed as file:line:col: key: message), 2 internal error.
+#include "sph/boundary/BoundaryConditionTable.hpp"
 #include "sph/core/Version.hpp"
 #include "sph/io/Case.hpp"
 #include "sph/io/Checkpoint.hpp"
@@ -284,8 +285,31 @@ int listPlugins(PluginLoader& loader, const Registry& registry) {
                 << (p.description.empty() ? "" : "  -- " + p.description) << "\n";
     std::cout << "  library: " << e->library << "\n";
   }
+  const auto& bcs = boundaryConditions();
+  std::cout << "\n" << bcs.size() << " boundary conditions (marker types in constant/geometry.yaml, built into libsph):\n";
+  for (const auto& e : bcs) {
+    std::cout << "\n" << e.info.name << "  [boundary condition]\n  " << e.info.description << "\n  parameters:"
+              << (e.info.parameters.empty() ? " (none)" : "") << "\n";
+    for (const auto& p : e.info.parameters) {
+      const std::string n = p.components > 0 ? std::to_string(p.components) + " numbers" : p.components == 0 ? "D numbers" : "1 number in 2D, 3 in 3D";
+      std::cout << "    " << p.name << " (" << n << ", default 0)  -- " << p.description << "\n";
+    }
+  }
   for (const auto& f : failures) std::cerr << f << "\n";
   return failures.empty() ? 0 : 1;
+}
+
+// The sample lines against their reference data, drawn by scripts/plot_cavity.py into postProcessing/ (optional:
+// needs python3 and matplotlib) when this run wrote postProcessing/deviation.md. The library runs no scripts.
+void plotDeviation(const Case& c, fs::file_time_type started) {
+  std::error_code ec;
+  const fs::path deviation = c.path("postProcessing/deviation.md");
+  if (!fs::exists(deviation, ec) || fs::last_write_time(deviation, ec) < started) return;
+  const fs::path installed = fs::path(executableDirectory()) / ".." / ".." / "scripts" / "plot_cavity.py";
+  const fs::path script = fs::exists(installed, ec) ? installed : fs::path(SPH_SOURCE_DIR) / "scripts" / "plot_cavity.py";
+  if (!fs::exists(script, ec)) return;
+  const std::string cmd = "python3 '" + script.string() + "' '" + c.dir + "' > /dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0) std::cout << "sphRun: plotting skipped (" << script.string() << " failed)\n";
 }
 
 int run(const Options& o) {
@@ -343,7 +367,9 @@ int run(const Options& o) {
                     " has no checkpoints", "only isph runs can be restarted");
   if (c.control.application == Application::Isph) {
     installStopSignalHandlers(); // only isph polls for a stop; elsewhere SIGINT keeps its default action
+    const auto started = fs::file_time_type::clock::now();
     runIsphCase(c, registry, ro);
+    plotDeviation(c, started);
   } else {
     runOperatorPipeline(c, registry, ro);
   }

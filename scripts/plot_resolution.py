@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """Deviation from the reference against particle spacing, for runs of one case at several resolutions.
 
-usage: plot_resolution.py OUT_PREFIX CASE_DIR [CASE_DIR ...]
+usage: plot_resolution.py [--target E] OUT_PREFIX CASE_DIR [CASE_DIR ...]
 Each CASE_DIR is a finished run: its spacing is read from constant/geometry.yaml (`spacing:`), its end-of-run
 deviations and wall time from postProcessing/deviation.md (RMS and max / U per line). Writes OUT_PREFIX.md (a
 table with the wall time and the observed order between neighbouring spacings, log(e1/e2) / log(dx1/dx2)) and
-OUT_PREFIX.png: log-log RMS against dx, with first- and second-order guides and the 0.01 U line of the issue's
-target, and RMS against wall time (speed against error).
+OUT_PREFIX.png: log-log RMS against dx, with first- and second-order guides and, with --target E, a line at the
+target deviation E (in U), and RMS against wall time (speed against error).
 """
 import math
 import os
@@ -48,9 +48,13 @@ def deviations(case):
 
 
 def main():
-    if len(sys.argv) < 3:
+    args = sys.argv[1:]
+    target = None
+    if args[:1] == ["--target"]:
+        target, args = float(args[1]), args[2:]
+    if len(args) < 2:
         sys.exit(__doc__)
-    prefix, cases = sys.argv[1], sys.argv[2:]
+    prefix, cases = args[0], args[1:]
     have_plot = ensure_matplotlib()  # first: it may re-run the script under /usr/bin/python3
     runs = sorted(((spacing(c), c) + deviations(c) for c in cases), reverse=True)  # coarse first
     lines = sorted(runs[0][2])
@@ -67,7 +71,7 @@ def main():
                     dx0, e0, e1 = runs[k - 1][0], runs[k - 1][2][l][0], dev[l][0]
                     orders.append(f"{math.log(e0 / e1) / math.log(dx0 / dx):.2f}")
             md.write(f"| {os.path.basename(os.path.normpath(case))} | {dx:.4g} | {time} | {wall:.1f} | " +
-                     " | ".join(f"{dev[l][0]:.4f} / {dev[l][1]:.4f}" for l in lines) + " | " + " | ".join(orders) + " |\n")
+                     " | ".join(f"{dev[l][0]:.3g} / {dev[l][1]:.3g}" for l in lines) + " | " + " | ".join(orders) + " |\n")
     print(open(prefix + ".md").read(), end="")
     if not have_plot:
         print("plot_resolution.py: matplotlib not available, no plot", file=sys.stderr)
@@ -82,7 +86,8 @@ def main():
     e_ref = runs[-1][2][lines[-1]][0]
     for order, style in ((1, ":"), (2, "--")):
         ax.loglog(dxs, [e_ref * (dx / dxs[-1]) ** order for dx in dxs], "k" + style, lw=0.8, label=f"order {order}")
-    ax.axhline(0.01, color="r", lw=0.8, label="target 0.01 U")
+    if target:
+        ax.axhline(target, color="r", lw=0.8, label=f"target {target:g} U")
     ax.set_xlabel("particle spacing dx")
     ax.set_ylabel("deviation from the reference / U")
     ax.legend(fontsize=8)
@@ -92,7 +97,8 @@ def main():
         at.loglog(walls, [r[2][l][0] for r in runs], marker + "-", label=f"{l} RMS / U")
         for r in runs:
             at.annotate(f"dx {r[0]:.3g}", (r[4], r[2][l][0]), fontsize=7, xytext=(3, 3), textcoords="offset points")
-    at.axhline(0.01, color="r", lw=0.8, label="target 0.01 U")
+    if target:
+        at.axhline(target, color="r", lw=0.8, label=f"target {target:g} U")
     at.set_xlabel("wall time of the run (s)")
     at.set_ylabel("deviation from the reference / U")
     at.set_title("speed against error", fontsize=10)

@@ -237,7 +237,9 @@ Schema geometrySchema(int dim) {
       for (const auto& f : boundaryConditions())
         for (const auto& q : f.info.parameters)
           if (q.name == p.name) models += (models.empty() ? "" : ", ") + f.info.name;
-      marker.optional(p.name, Spec::any().check(boundaryParameterCheck(p, dim)), models + ": " + p.description);
+      const std::string length = p.components > 0 ? std::to_string(p.components) + " numbers"
+                                 : p.components == 0 ? "D numbers" : "a number in 2D, 3 numbers in 3D";
+      marker.optional(p.name, Spec::any().check(boundaryParameterCheck(p, dim)), models + ": " + p.description + " (" + length + ")");
     }
   Schema s;
   s.required("spacing", Spec::number().greaterThan(0), "particle spacing dx")
@@ -329,8 +331,18 @@ Schema sampleSchema(int dim) {
       .optional("field", Spec::string(), "velocity", "scalar or vector field to sample")
       .optional("component", component, 0, "component of a vector field")
       .optional("reference", Spec::mapping(reference), "reference data to compare with");
+  Schema analytic;
+  analytic.required("name", Spec::string(), "name of the comparison (in deviation.md and the log)")
+      .optional("field", Spec::string(), "velocity", "scalar or vector field to compare")
+      .required("expression", Spec::any().check(expressionCheck(dim)),
+                "exact field: muparser expression in x, y, z, t (a list of D for a vector field), at the final time")
+      .optional("zeroMean", Spec::boolean(), false,
+                "subtract the fluid's volume-weighted mean from both fields first (a pressure known up to a constant)");
   Schema s;
-  s.optional("lines", Spec::listOf(Spec::mapping(line)), std::vector<std::string>{}, "line probes");
+  s.optional("lines", Spec::listOf(Spec::mapping(line)), std::vector<std::string>{}, "line probes")
+      .optional("analytic", Spec::listOf(Spec::mapping(analytic)), std::vector<std::string>{},
+                "comparisons with an exact field over every fluid particle at the end of the run: volume-weighted "
+                "RMS and max of |value - exact|, divided by the reference velocity");
   return s;
 }
 
@@ -681,6 +693,21 @@ void extractGeometry(MapView m, const std::string& caseDir, int dim, GeometrySet
   }
 }
 
+// The expression(s) of `key` in f: one (a scalar field) or a list (a vector field).
+FieldExpression readExpression(const MapView& f, const std::string& name, const std::string& key) {
+  FieldExpression fe;
+  fe.name = name;
+  const YAML::Node e = f.get(key);
+  if (e.IsScalar()) {
+    fe.components.push_back({e.Scalar(), f.where(key)});
+  } else if (e.IsSequence()) {
+    fe.isVector = true;
+    for (size_t i = 0; i < e.size(); ++i)
+      fe.components.push_back({e[i].IsScalar() ? e[i].Scalar() : "", yaml::locate(e[i], f.file, f.keyOf(key) + "[" + std::to_string(i) + "]")});
+  }
+  return fe;
+}
+
 void extractPhysics(MapView m, int dim, PhysicsSettings& p) {
   p.density = m.num("density", 1.0);
   p.viscosity = m.num("viscosity", 0.0);
@@ -690,18 +717,7 @@ void extractPhysics(MapView m, int dim, PhysicsSettings& p) {
   if (!fields.IsMap()) return;
   for (auto it = fields.begin(); it != fields.end(); ++it) {
     const MapView f{it->second, m.file, m.keyOf("fields") + "." + it->first.Scalar()};
-    FieldExpression fe;
-    fe.name = it->first.Scalar();
-    const YAML::Node e = f.get("expression");
-    if (e.IsScalar()) {
-      fe.components.push_back({e.Scalar(), f.where("expression")});
-    } else if (e.IsSequence()) {
-      fe.isVector = true;
-      for (size_t i = 0; i < e.size(); ++i)
-        fe.components.push_back(
-            {e[i].IsScalar() ? e[i].Scalar() : "", yaml::locate(e[i], m.file, f.keyOf("expression") + "[" + std::to_string(i) + "]")});
-    }
-    p.fields.push_back(std::move(fe));
+    p.fields.push_back(readExpression(f, it->first.Scalar(), "expression"));
   }
 }
 
@@ -728,6 +744,18 @@ void extractSolver(MapView m, SolverSettings& s) {
 }
 
 void extractSample(MapView m, const std::string& caseDir, SampleSettings& s, Errors& errors) {
+  const YAML::Node analytic = m.get("analytic");
+  for (size_t i = 0; analytic.IsSequence() && i < analytic.size(); ++i) {
+    const MapView a{analytic[i], m.file, m.keyOf("analytic") + "[" + std::to_string(i) + "]"};
+    if (!a.node.IsMap()) continue;
+    AnalyticComparison cmp;
+    cmp.name = a.str("name", "analytic" + std::to_string(i));
+    cmp.field = a.str("field", "velocity");
+    cmp.exact = readExpression(a, cmp.field, "expression");
+    cmp.zeroMean = a.flag("zeroMean", false);
+    cmp.whereField = a.where("field");
+    s.analytic.push_back(std::move(cmp));
+  }
   const YAML::Node lines = m.get("lines");
   if (!lines.IsSequence()) return;
   std::set<std::string> names;

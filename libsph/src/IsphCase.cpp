@@ -7,6 +7,7 @@
 #include "sph/io/RunIdentity.hpp"
 #include "sph/io/StopRequest.hpp"
 #include "sph/io/VtkWriter.hpp"
+#include "sph/solver/AnalyticComparison.hpp"
 #include "sph/solver/HealthGuard.hpp"
 #include "sph/solver/IsphSolver.hpp"
 #include "sph/solver/LineSampler.hpp"
@@ -239,6 +240,13 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
                                   (f == "shift" ? std::string(" (particle shifting is off)") : std::string()),
                        "available: " + avail);
     }
+    for (const auto& cmp : c.sample.analytic) { // checked now, not after the run
+      const bool vector = cmp.exact.isVector;
+      if (vector ? !cloud.hasVector(cmp.field) : !cloud.hasScalar(cmp.field))
+        bad.emplace_back(cmp.whereField, "no " + std::string(vector ? "vector" : "scalar") + " field '" + cmp.field +
+                                             "' to compare with " + std::to_string(cmp.exact.components.size()) + " expression(s)",
+                         "fields of this case: velocity (vector), pressure (scalar)");
+    }
     if (!bad.empty()) throw UserErrors(std::move(bad));
   }
   LineSampler<D> sampler(c, s.hOverDx * s.dx);
@@ -404,7 +412,8 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
       << ", walls " << total.walls << ", PPE assembly " << total.ppeAssembly << ", PPE solve " << total.ppeSolve
       << ", shifting " << total.shifting << ", other " << total.other << ", output/setup " << wall - total.total() << "\n";
 
-  const auto dev = sampler.compare(cloud, Uref > 0 ? Uref : 1.0);
+  auto dev = sampler.compare(cloud, Uref > 0 ? Uref : 1.0);
+  for (const auto& cmp : c.sample.analytic) dev.push_back(compareWithExact<D>(cmp, cloud, isFluid, solver.time(), Uref > 0 ? Uref : 1.0));
   if (!dev.empty()) {
     std::ofstream md(c.path("postProcessing/deviation.md"));
     md << "# Deviation from the reference data\n\nt = " << solver.time() << ", " << solver.stepCount() << " steps, wall time "
@@ -412,12 +421,6 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     for (const auto& d : dev) {
       md << "| " << d.name << " | " << d.points << " | " << d.rms << " | " << d.max << " |\n";
       log << "isph: " << d.name << " vs reference: RMS " << d.rms << " U, max " << d.max << " U (" << d.points << " points)\n";
-    }
-    // plot (optional: needs python3 + matplotlib)
-    const fs::path script = fs::path(SPH_SOURCE_DIR) / "scripts" / "plot_cavity.py";
-    if (fs::exists(script)) {
-      const std::string cmd = "python3 '" + script.string() + "' '" + c.dir + "' > /dev/null 2>&1";
-      if (std::system(cmd.c_str()) != 0) log << "isph: plotting skipped (" << script.string() << " failed)\n";
     }
   }
   if (stopped)

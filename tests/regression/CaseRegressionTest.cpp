@@ -22,6 +22,7 @@
 #include <map>
 #include <numbers>
 #include <sstream>
+#include <vector>
 
 namespace fs = std::filesystem;
 using namespace sph;
@@ -164,4 +165,50 @@ TEST(Regression, CavityRe1000AverageWarmStartSavesProducts) {
     std::cout << warm << ": " << products[warm] << " products per step over " << n << " steps\n";
   }
   EXPECT_LT(products["average"], 0.96 * products["previous"]);
+}
+
+namespace {
+// Rows of postProcessing/deviation.md: name -> {RMS, max} / U.
+std::map<std::string, test::Deviation> deviationTable(const fs::path& dir) {
+  std::ifstream in(dir / "postProcessing/deviation.md");
+  EXPECT_TRUE(in.good()) << dir;
+  std::map<std::string, test::Deviation> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("| ", 0) != 0 || line.find("| line |") == 0) continue;
+    std::vector<std::string> cell;
+    std::stringstream s(line.substr(2));
+    for (std::string c; std::getline(s, c, '|');) cell.push_back(c);
+    if (cell.size() < 4) continue;
+    const std::string name = cell[0].substr(0, cell[0].find_last_not_of(' ') + 1);
+    rows[name] = {std::stod(cell[2]), std::stod(cell[3])};
+  }
+  return rows;
+}
+} // namespace
+
+// Taylor-Couette flow between a rotating inner cylinder and a fixed outer one: both walls curved, no corners, so
+// the error is the wall treatment's own. Measured at 10 and 20 particles across the gap (t = 10, steady to
+// 3e-5): second order in velocity and pressure over every fluid particle (0.0058 -> 0.0014 U, order 2.05;
+// pressure 7.9e-4 -> 2.2e-4, order 1.87). Negative control: the same runs against the planar Couette profile
+// u_theta = 2 - r, which they do not approach, give order ~0.
+TEST(Regression, TaylorCouetteIsSecondOrderAtCurvedWalls) {
+  std::map<double, std::map<std::string, test::Deviation>> runs;
+  for (const char* dx : {"0.1", "0.05"}) {
+    const fs::path d = test::caseCopy("taylorCouette", std::string("regression/taylorCouette_") + dx);
+    ASSERT_TRUE(test::replaceOnce(d / "constant/geometry.yaml", "spacing: 0.05", std::string("spacing: ") + dx));
+    std::ofstream(d / "system/sample.yaml", std::ios::app)
+        << "  - name: planarCouette\n    field: velocity\n"
+           "    expression: [\"-(2 - sqrt(x^2 + y^2)) * y / sqrt(x^2 + y^2)\", \"(2 - sqrt(x^2 + y^2)) * x / sqrt(x^2 + y^2)\"]\n";
+    runCase(d);
+    runs[std::stod(dx)] = deviationTable(d);
+  }
+  auto order = [&](const std::string& row) {
+    const double coarse = runs[0.1][row].rms, fine = runs[0.05][row].rms;
+    std::cout << row << ": RMS " << coarse << " -> " << fine << ", order " << std::log2(coarse / fine) << "\n";
+    return std::log2(coarse / fine);
+  };
+  EXPECT_GT(order("velocity (all fluid particles)"), 1.8);
+  EXPECT_GT(order("pressure (all fluid particles)"), 1.6);
+  EXPECT_LT(runs[0.05]["velocity (all fluid particles)"].max, 0.003); // 0.0020 measured
+  EXPECT_LT(std::abs(order("planarCouette (all fluid particles)")), 0.3); // negative control
 }

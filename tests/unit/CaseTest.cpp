@@ -511,7 +511,7 @@ TEST(CaseTest, ParticleLimitIsAdjustable) {
 TEST(CaseTest, MarkerTypeWithoutAModelIsRefused) {
   const UserError e = expectOnlyError("markerTypeInlet", "constant/geometry.yaml", 15, 11, "geometry.markers.intake.type",
                                       "unknown value 'inlet'");
-  EXPECT_NE(std::string(e.what()).find("valid: fluid, wall, lid, slipWall"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("valid: fluid, lid, slipWall, wall"), std::string::npos) << e.what();
 }
 
 TEST(CaseTest, MarkerParameterTheModelDoesNotDeclareIsRefused) {

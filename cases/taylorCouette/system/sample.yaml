@@ -22,3 +22,12 @@ lines:
     points: 41
     field: pressure
     reference: {file: constant/analytic_pressure.csv, axis: 0}
+# Over every fluid particle: u = (A + B / r^2) (-y, x), and the pressure up to its mean.
+analytic:
+  - name: velocity
+    field: velocity
+    expression: ["-(-1/3 + (4/3) / (x^2 + y^2)) * y", "(-1/3 + (4/3) / (x^2 + y^2)) * x"]
+  - name: pressure
+    field: pressure
+    expression: "(1/18) * (x^2 + y^2) - (4/9) * ln(x^2 + y^2) - (8/9) / (x^2 + y^2)"
+    zeroMean: true

@@ -1,29 +1,38 @@
-// The boundary-condition table (see sph/boundary/BoundaryConditionTable.hpp). One line per model.
+// The boundary-condition table (see sph/boundary/BoundaryConditionTable.hpp). Models register themselves from
+// their own files (SPH_BOUNDARY_CONDITION); libsph is a shared library, so their static registrations run when it
+// is loaded.
 #include "sph/boundary/BoundaryConditionTable.hpp"
-#include "sph/boundary/FreeSlipWall.hpp"
-#include "sph/boundary/NoSlipWall.hpp"
 #include "sph/core/Error.hpp"
+
+#include <algorithm>
 
 namespace sph {
 
-const std::vector<BoundaryConditionEntry>& boundaryConditions() {
-  static const std::vector<BoundaryConditionEntry> table{
-      boundaryConditionEntry<NoSlipWall>("wall", "no-slip wall: fixed, moving with `value`, or rotating with `angularVelocity` about `centre`"),
-      boundaryConditionEntry<NoSlipWall>("lid", "no-slip wall moving with `value` (the same model as wall)"),
-      boundaryConditionEntry<FreeSlipWall>("slipWall", "free-slip wall: no normal flow, no shear"),
-  };
-  return table;
+namespace {
+std::vector<BoundaryConditionEntry>& table() {
+  static std::vector<BoundaryConditionEntry> t;
+  return t;
+}
+} // namespace
+
+void addBoundaryCondition(BoundaryConditionEntry entry) {
+  SPH_CHECK(!findBoundaryCondition(entry.info.name), "boundary condition '" << entry.info.name << "' registered twice");
+  auto& t = table();
+  t.push_back(std::move(entry));
+  std::sort(t.begin(), t.end(), [](const auto& a, const auto& b) { return a.info.name < b.info.name; });
 }
 
+const std::vector<BoundaryConditionEntry>& boundaryConditions() { return table(); }
+
 const BoundaryConditionEntry* findBoundaryCondition(const std::string& name) {
-  for (const auto& e : boundaryConditions())
+  for (const auto& e : table())
     if (e.info.name == name) return &e;
   return nullptr;
 }
 
 std::vector<std::string> markerTypeNames() {
   std::vector<std::string> n{"fluid"};
-  for (const auto& e : boundaryConditions()) n.push_back(e.info.name);
+  for (const auto& e : table()) n.push_back(e.info.name);
   return n;
 }
 

@@ -1,7 +1,9 @@
 // The boundary-condition table: every model a marker type can name, with its description and parameters,
-// declared once (libsph/src/boundary/BoundaryConditionTable.cpp, one line per model). The case schema takes the
-// valid marker types and their keys from it, `sphRun --help-case` and `--list-plugins` describe it, and the
-// ISPH application builds a marker's model from it.
+// declared once. A model is one file in libsph/src/boundary/ holding its class template and one registration
+// line,
+//     SPH_BOUNDARY_CONDITION(FreeSlipWall, "slipWall", "free-slip wall: no normal flow, no shear");
+// The case schema takes the valid marker types and their keys from the table, `sphRun --help-case` and
+// `--list-plugins` describe it, and the ISPH application builds a marker's model from it.
 #pragma once
 #include "sph/boundary/BoundaryCondition.hpp"
 
@@ -31,7 +33,9 @@ template <template <int> class Model> BoundaryConditionEntry boundaryConditionEn
   return e;
 }
 
-// All models, in declaration order.
+// Adds a model (at static initialisation, through SPH_BOUNDARY_CONDITION); a duplicate name is an internal error.
+void addBoundaryCondition(BoundaryConditionEntry entry);
+// All models, sorted by name.
 const std::vector<BoundaryConditionEntry>& boundaryConditions();
 // The entry of `name`, or nullptr.
 const BoundaryConditionEntry* findBoundaryCondition(const std::string& name);
@@ -39,5 +43,11 @@ const BoundaryConditionEntry* findBoundaryCondition(const std::string& name);
 std::vector<std::string> markerTypeNames();
 // The model of marker type `name` (which must be in the table; the case loader has checked it).
 template <int D> std::unique_ptr<BoundaryCondition<D>> makeBoundaryCondition(const std::string& name, const BoundaryValues& values);
+
+#define SPH_BOUNDARY_CONDITION_CAT2(a, b) a##b
+#define SPH_BOUNDARY_CONDITION_CAT(a, b) SPH_BOUNDARY_CONDITION_CAT2(a, b)
+#define SPH_BOUNDARY_CONDITION(Model, name, description)                                                      \
+  static const bool SPH_BOUNDARY_CONDITION_CAT(sph_boundary_condition_, __LINE__) =                            \
+      (::sph::addBoundaryCondition(::sph::boundaryConditionEntry<Model>(name, description)), true)
 
 } // namespace sph

@@ -187,8 +187,16 @@ struct SampleLine {
   double coordinateScale = 1.0, valueScale = 1.0;
   ErrorLocation where, whereField; // the list entry; its `field` value (for "unknown field" errors)
 };
+// system/sample.yaml `analytic`: a field compared with an exact one over every fluid particle at the end.
+struct AnalyticComparison {
+  std::string name, field;
+  FieldExpression exact; // scalar or vector, in x, y, z, t
+  bool zeroMean = false; // subtract the volume-weighted fluid mean from both first
+  ErrorLocation whereField;
+};
 struct SampleSettings {
   std::vector<SampleLine> lines;
+  std::vector<AnalyticComparison> analytic;
 };
 
 struct Case {
