@@ -81,7 +81,7 @@ def main():
     import matplotlib.pyplot as plt
     fig, (ax, at) = plt.subplots(1, 2, figsize=(11, 4.5))
     dxs = [r[0] for r in runs]
-    for l, marker in zip(lines, "os^v"):
+    for l, marker in zip(lines, "os^vDxP*"):
         ax.loglog(dxs, [r[2][l][0] for r in runs], marker + "-", label=f"{l} RMS / U")
     e_ref = runs[-1][2][lines[-1]][0]
     for order, style in ((1, ":"), (2, "--")):
@@ -93,7 +93,7 @@ def main():
     ax.legend(fontsize=8)
     ax.grid(True, which="both", lw=0.3)
     walls = [r[4] for r in runs]
-    for l, marker in zip(lines, "os^v"):
+    for l, marker in zip(lines, "os^vDxP*"):
         at.loglog(walls, [r[2][l][0] for r in runs], marker + "-", label=f"{l} RMS / U")
         for r in runs:
             at.annotate(f"dx {r[0]:.3g}", (r[4], r[2][l][0]), fontsize=7, xytext=(3, 3), textcoords="offset points")

@@ -295,6 +295,10 @@ Schema solverSchema() {
                 "the PPE makes u^n + theta (u^n+1 - u^n) divergence-free and the particles move with that velocity; "
                 "1 is the classical projection (first order, damps the flow by ~ (dt/2) |grad p|^2), 0.5 conserves "
                 "energy but leaves divergence errors undamped")
+      .optional("wallInterpolation", Spec::oneOf({"linear", "quadratic"}), "linear",
+                "MLS fit of the fluid at the wall particles' mirror points: linear (exact for linear fields; its "
+                "O(h^2) smoothing bias where the velocity is curved acts as a wall slip) or quadratic (exact for "
+                "quadratic fields, O(h^3); falls back to linear where the mirror's neighbourhood cannot support it)")
       .optional("reorderParticles", Spec::boolean(), true,
                 "work in cell order (memory locality, banded PPE); output stays in the original order")
       .optional("referenceVelocity", Spec::number().atLeast(0), 0.0,
@@ -339,7 +343,10 @@ Schema sampleSchema(int dim) {
       .optional("zeroMean", Spec::boolean(), false,
                 "subtract the fluid's volume-weighted mean from both fields first (a pressure known up to a constant)");
   Schema s;
-  s.optional("lines", Spec::listOf(Spec::mapping(line)), std::vector<std::string>{}, "line probes")
+  s.optional("interpolation", Spec::oneOf({"linear", "quadratic"}), "linear",
+             "MLS fit of the line probes: linear (an O(h^2) smoothing bias where the field is curved, e.g. -h^2/2 "
+             "u'' at a velocity peak) or quadratic (exact for quadratic fields)")
+      .optional("lines", Spec::listOf(Spec::mapping(line)), std::vector<std::string>{}, "line probes")
       .optional("analytic", Spec::listOf(Spec::mapping(analytic)), std::vector<std::string>{},
                 "comparisons with an exact field over every fluid particle at the end of the run: volume-weighted "
                 "RMS and max of |value - exact|, divided by the reference velocity");
@@ -738,12 +745,14 @@ void extractSolver(MapView m, SolverSettings& s) {
   s.viscousNumber = m.num("viscousNumber", 0.125);
   s.projectionTheta = m.num("projectionTheta", 1.0);
   s.reorderParticles = m.flag("reorderParticles", true);
+  s.wallInterpolationOrder = m.str("wallInterpolation", "linear") == "quadratic" ? 2 : 1;
   s.referenceVelocity = m.num("referenceVelocity", 0.0);
   s.steadyStateTolerance = m.num("steadyStateTolerance", 0.0);
   s.maxSpeedFactor = m.num("maxSpeedFactor", 100.0);
 }
 
 void extractSample(MapView m, const std::string& caseDir, SampleSettings& s, Errors& errors) {
+  s.interpolationOrder = m.str("interpolation", "linear") == "quadratic" ? 2 : 1;
   const YAML::Node analytic = m.get("analytic");
   for (size_t i = 0; analytic.IsSequence() && i < analytic.size(); ++i) {
     const MapView a{analytic[i], m.file, m.keyOf("analytic") + "[" + std::to_string(i) + "]"};

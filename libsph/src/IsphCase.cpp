@@ -179,6 +179,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
                    : c.solver.ppeWarmStart == "average" ? WarmStart::Average
                                                         : WarmStart::Extrapolated;
   s.reorderParticles = c.solver.reorderParticles;
+  s.wallInterpolationOrder = c.solver.wallInterpolationOrder;
   s.shifting = c.solver.shifting.enabled;
   s.shiftA = c.solver.shifting.A;
   s.shiftR = c.solver.shifting.R;

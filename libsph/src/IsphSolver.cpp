@@ -359,7 +359,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
 
   // 2. wall mirror ties (the mirror points are fixed: see useOrder)
   const std::vector<Vec<D>>& mirror = im.mirror;
-  const auto ties = buildPointInterpolation<D>(X, s_.domain, fluid, mirror, s_.kernel, h);
+  const auto ties = buildPointInterpolation<D>(X, s_.domain, fluid, mirror, s_.kernel, h, s_.wallInterpolationOrder);
   std::vector<Vec<D>> mirrorVelocity(walls.size()), modelIn, modelOut;
   auto extend = [&](typename ParticleCloud<D>::VectorField& v) { // each model from v(m(w))
 #pragma omp parallel for schedule(static)

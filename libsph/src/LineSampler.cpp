@@ -42,7 +42,7 @@ template <int D>
 Eigen::VectorXd LineSampler<D>::sample(const ParticleCloud<D>& cloud, const SampleLine& l, const std::vector<Vec<D>>& pts) const {
   std::vector<char> all(size_t(cloud.size()), 1);
   Box<D> box = domainBox<D>(case_);
-  const auto pi = buildPointInterpolation<D>(cloud, box, all, pts, case_.schemes.kernel, h_);
+  const auto pi = buildPointInterpolation<D>(cloud, box, all, pts, case_.schemes.kernel, h_, case_.sample.interpolationOrder);
   if (cloud.hasVector(l.field)) {
     const int c = std::min(l.component, D - 1);
     return pi.apply(Eigen::VectorXd(cloud.vector(l.field).col(c)));

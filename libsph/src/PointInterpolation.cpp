@@ -9,10 +9,53 @@
 
 namespace sph {
 
+namespace {
+
+// Basis of the MLS fit at offset r (scaled by h): [1, r] (order 1) or [1, r, the D(D+1)/2 products r_a r_b]
+// (order 2, quadratic-exact).
+template <int D, int N> Eigen::Matrix<double, N, 1> mlsBasis(const Vec<D>& r) {
+  Eigen::Matrix<double, N, 1> p;
+  p[0] = 1.0;
+  p.template segment<D>(1) = r;
+  if constexpr (N > D + 1) {
+    int k = D + 1;
+    for (int a = 0; a < D; ++a)
+      for (int b = a; b < D; ++b) p[k++] = r[a] * r[b];
+  }
+  return p;
+}
+
+// Weights of one point from its candidate sources (sorted by index), for the basis of size N; false if the
+// moment matrix is ill-conditioned (reciprocal condition <= 1e-8).
+template <int D, int N, class Ker>
+bool mlsWeights(const ParticleCloud<D>& cloud, const std::vector<char>& isSource, const std::vector<PairCandidate<D>>& cand,
+                const Ker& ker, double h, std::vector<std::pair<int, double>>& entries) {
+  using P = Eigen::Matrix<double, N, 1>;
+  Eigen::Matrix<double, N, N> M = Eigen::Matrix<double, N, N>::Zero();
+  std::vector<P> basis;
+  entries.clear();
+  for (const auto& c : cand) {
+    if (!isSource[size_t(c.j)]) continue;
+    const double vw = cloud.volume[c.j] * ker.W(c.rij.norm());
+    if (vw <= 0) continue;
+    const P pk = mlsBasis<D, N>(Vec<D>(c.rij / h));
+    M.noalias() += vw * pk * pk.transpose();
+    entries.emplace_back(c.j, vw);
+    basis.push_back(pk);
+  }
+  if (entries.empty() || !(reciprocalCondition(M, smallInverse(M)) > 1e-8)) return false;
+  const P a = Eigen::PartialPivLU<Eigen::Matrix<double, N, N>>(M).solve(P::Unit(0));
+  for (size_t k = 0; k < entries.size(); ++k) entries[k].second *= basis[k].dot(a);
+  return true;
+}
+
+} // namespace
+
 template <int D>
 PointInterpolation<D> buildPointInterpolation(const ParticleCloud<D>& cloud, const Box<D>& box,
                                               const std::vector<char>& isSource, const std::vector<Vec<D>>& points,
-                                              KernelType kernel, double h) {
+                                              KernelType kernel, double h, int order) {
+  SPH_CHECK(order == 1 || order == 2, "point interpolation of order " << order);
   if (points.empty()) return {}; // no cell list over the cloud for nothing (a periodic box has no wall points)
   return withKernel(kernel, [&](auto tag) {
     using K = decltype(tag);
@@ -22,46 +65,31 @@ PointInterpolation<D> buildPointInterpolation(const ParticleCloud<D>& cloud, con
     // result for any thread count).
     struct Row {
       std::vector<std::pair<int, double>> entries; // (source, weight)
-      bool empty = false, shepard = false;
+      bool empty = false, shepard = false, linear = false;
     };
     std::vector<Row> rows(points.size());
-    using P = Eigen::Matrix<double, D + 1, 1>;
+    constexpr int quadratic = 1 + D + D * (D + 1) / 2;
 #pragma omp parallel
     {
       std::vector<PairCandidate<D>> cand;
-      std::vector<P> basis;
 #pragma omp for schedule(static)
       for (size_t r = 0; r < points.size(); ++r) {
         Row& row = rows[r];
         cand.clear();
-        basis.clear();
         search.queryPoint(points[r], cand);
         // by source index: the weights' bits do not depend on the order the search visits its cells in
         std::sort(cand.begin(), cand.end(), [](const auto& a, const auto& b) { return a.j < b.j; });
-        Eigen::Matrix<double, D + 1, D + 1> M = Eigen::Matrix<double, D + 1, D + 1>::Zero();
-        double sum = 0;
-        for (const auto& c : cand) {
-          if (!isSource[size_t(c.j)]) continue;
-          const double vw = cloud.volume[c.j] * ker.W(c.rij.norm());
-          if (vw <= 0) continue;
-          P pk;
-          pk << 1.0, c.rij / h;
-          M.noalias() += vw * pk * pk.transpose();
-          row.entries.emplace_back(c.j, vw);
-          basis.push_back(pk);
-          sum += vw;
-        }
-        if (row.entries.empty()) {
+        if (order == 2 && mlsWeights<D, quadratic>(cloud, isSource, cand, ker, h, row.entries)) continue;
+        row.linear = order == 2;
+        if (mlsWeights<D, D + 1>(cloud, isSource, cand, ker, h, row.entries)) continue;
+        if (row.entries.empty()) { // (mlsWeights leaves the sources and their V w in entries)
           row.empty = true;
           continue;
         }
-        Eigen::PartialPivLU<Eigen::Matrix<double, D + 1, D + 1>> lu(M);
-        const bool mls = reciprocalCondition(M, smallInverse(M)) > 1e-8;
-        P a = P::Zero();
-        if (mls) a = lu.solve(P::Unit(0));
-        row.shepard = !mls;
-        for (size_t k = 0; k < row.entries.size(); ++k)
-          row.entries[k].second = mls ? row.entries[k].second * basis[k].dot(a) : row.entries[k].second / sum;
+        row.shepard = true;
+        double sum = 0;
+        for (const auto& e : row.entries) sum += e.second;
+        for (auto& e : row.entries) e.second /= sum;
       }
     }
     PointInterpolation<D> pi;
@@ -69,6 +97,7 @@ PointInterpolation<D> buildPointInterpolation(const ParticleCloud<D>& cloud, con
     for (const Row& row : rows) {
       pi.emptyRows += row.empty;
       pi.shepardFallbacks += row.shepard;
+      pi.linearFallbacks += row.linear && !row.shepard && !row.empty;
       for (const auto& [j, w] : row.entries) {
         pi.source.push_back(j);
         pi.weight.push_back(w);
@@ -80,8 +109,8 @@ PointInterpolation<D> buildPointInterpolation(const ParticleCloud<D>& cloud, con
 }
 
 template PointInterpolation<2> buildPointInterpolation<2>(const ParticleCloud<2>&, const Box<2>&, const std::vector<char>&,
-                                                          const std::vector<Vec<2>>&, KernelType, double);
+                                                          const std::vector<Vec<2>>&, KernelType, double, int);
 template PointInterpolation<3> buildPointInterpolation<3>(const ParticleCloud<3>&, const Box<3>&, const std::vector<char>&,
-                                                          const std::vector<Vec<3>>&, KernelType, double);
+                                                          const std::vector<Vec<3>>&, KernelType, double, int);
 
 } // namespace sph

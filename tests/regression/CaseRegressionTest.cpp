@@ -19,6 +19,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -211,4 +212,33 @@ TEST(Regression, TaylorCouetteIsSecondOrderAtCurvedWalls) {
   EXPECT_GT(order("pressure (all fluid particles)"), 1.6);
   EXPECT_LT(runs[0.05]["velocity (all fluid particles)"].max, 0.003); // 0.0020 measured
   EXPECT_LT(std::abs(order("planarCouette (all fluid particles)")), 0.3); // negative control
+}
+
+// The square duct (3D, walls on four sides, periodic along the axis) at 8 and 12 particles across: second order
+// over every fluid particle against the series solution (0.031 -> 0.0137 of the centreline velocity, order 2.0;
+// the shipped case at 16 across gives 0.0076). Negative control: the plane-channel profile g z (1 - z) / (2 nu),
+// which ignores the side walls, is not approached (order ~0).
+TEST(Regression, DuctPoiseuille3DIsSecondOrder) {
+  std::map<int, std::map<std::string, test::Deviation>> runs;
+  for (int n : {8, 12}) {
+    const fs::path d = test::caseCopy("ductPoiseuille3D", "regression/ductPoiseuille3D_" + std::to_string(n));
+    std::ostringstream dx, wall;
+    dx << std::setprecision(17) << "spacing: " << 1.0 / n;
+    wall << std::setprecision(17) << "min: [0, " << -3.0 / n << ", " << -3.0 / n << "], max: [1, " << 1 + 3.0 / n << ", "
+         << 1 + 3.0 / n << "]";
+    ASSERT_TRUE(test::replaceOnce(d / "constant/geometry.yaml", "spacing: 0.0625", dx.str()));
+    ASSERT_TRUE(test::replaceOnce(d / "constant/geometry.yaml", "min: [0, -0.1875, -0.1875], max: [1, 1.1875, 1.1875]", wall.str()));
+    std::ofstream(d / "system/sample.yaml", std::ios::app)
+        << "  - name: planeChannel\n    field: velocity\n    expression: [\"5 * z * (1 - z)\", \"0\", \"0\"]\n";
+    runCase(d);
+    runs[n] = deviationTable(d);
+  }
+  auto order = [&](const std::string& row) {
+    const double coarse = runs[8][row].rms, fine = runs[12][row].rms;
+    std::cout << row << ": RMS " << coarse << " -> " << fine << ", order " << std::log(coarse / fine) / std::log(1.5) << "\n";
+    return std::log(coarse / fine) / std::log(1.5);
+  };
+  EXPECT_GT(order("velocity (all fluid particles)"), 1.8);
+  EXPECT_LT(runs[12]["velocity (all fluid particles)"].max, 0.02); // 0.0140 measured
+  EXPECT_LT(std::abs(order("planeChannel (all fluid particles)")), 0.3); // negative control
 }

@@ -1,4 +1,5 @@
 # Across the duct's centre, against the series solution (White, Viscous Fluid Flow, eq. 3-48).
+interpolation: quadratic   # exact for quadratic fields: no O(h^2) smoothing bias of the probes at curved profiles
 lines:
   - name: u_across_y
     start: [0.5, 0, 0.5]

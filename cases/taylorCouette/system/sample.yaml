@@ -1,6 +1,7 @@
 # Radial probes across the gap against the analytic solution u_theta = A r + B / r (A = -1/3, B = 4/3) and its
 # pressure p = rho (A^2 r^2 / 2 + 2 A B ln r - B^2 / (2 r^2)), shifted to zero mean over the annulus as the solver's.
 # Deviations are divided by omega R1 = 1 (the reference velocity: the largest wall speed).
+interpolation: quadratic   # exact for quadratic fields: no O(h^2) smoothing bias of the probes at curved profiles
 lines:
   - name: u_theta_east        # theta = 0: u_theta = u_y
     start: [1, 0]

@@ -167,6 +167,7 @@ struct SolverSettings {
   int ppeRestart = 30;                // gmres restart length
   std::string ppeWarmStart = "extrapolated"; // extrapolated, previous or average
   bool reorderParticles = true;
+  int wallInterpolationOrder = 1;      // MLS order at the wall mirror points: 1 (linear) or 2 (quadratic)
   ShiftingSettings shifting;
   double viscousNumber = 0.125;        // dt <= viscousNumber h^2 / nu
   double projectionTheta = 1.0;        // the PPE makes u^n + theta (u^n+1 - u^n) divergence-free (IsphSolver.hpp)
@@ -197,6 +198,7 @@ struct AnalyticComparison {
 struct SampleSettings {
   std::vector<SampleLine> lines;
   std::vector<AnalyticComparison> analytic;
+  int interpolationOrder = 1; // MLS order of the line probes: 1 (linear) or 2 (quadratic)
 };
 
 struct Case {

@@ -16,6 +16,7 @@ template <int D> struct PointInterpolation {
   std::vector<int> source;
   std::vector<double> weight;
   Index shepardFallbacks = 0, emptyRows = 0;
+  Index linearFallbacks = 0; // order 2: points whose quadratic moment matrix was ill-conditioned
 
   Index rows() const { return Index(offset.size()) - 1; }
   double apply(Index row, const Eigen::VectorXd& f) const {
@@ -30,10 +31,14 @@ template <int D> struct PointInterpolation {
   }
 };
 
-// Sources are the particles with isSource[i] != 0. Kernel support = kernelSupport(kernel) * h.
+// Sources are the particles with isSource[i] != 0. Kernel support = kernelSupport(kernel) * h. order 2 adds the
+// quadratic monomials to the basis, P_k = [1, r, r_a r_b] (r = (x_k - x)/h), so every quadratic field is
+// reproduced; its error is O(h^3) against the O(h^2) of order 1 (-h^2/2 sum_k psi_k r^T H r, a smoothing bias
+// where the field is curved). Where its moment matrix is ill-conditioned the point falls back to order 1
+// (counted in linearFallbacks), then to Shepard.
 template <int D>
 PointInterpolation<D> buildPointInterpolation(const ParticleCloud<D>& cloud, const Box<D>& box,
                                               const std::vector<char>& isSource, const std::vector<Vec<D>>& points,
-                                              KernelType kernel, double h);
+                                              KernelType kernel, double h, int order = 1);
 
 } // namespace sph

@@ -61,6 +61,7 @@ template <int D> struct IsphSettings {
   // warm start of the PPE: p + dt/dt_last (p - p_last), p, or (p + p_last) / 2 (p, p_last: the last two solutions)
   enum class WarmStart { Extrapolated, Previous, Average } ppeWarmStart = WarmStart::Extrapolated;
   bool reorderParticles = true; // work in cell order (step 0); results are returned in the caller's order
+  int wallInterpolationOrder = 1; // step 2: MLS order of the mirror-point interpolation (1 linear, 2 quadratic)
   int ppePreconditionerInterval = 10; // steps between preconditioner refreshes (also when iterations double)
   bool shifting = true;
   double shiftA = 2.0, shiftR = 0.2, shiftN = 4.0, maxShift = 0.1;
