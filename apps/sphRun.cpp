@@ -8,22 +8,22 @@
 // Loads the case (every file validated, all errors reported at once), loads the plugins named in
 // controlDict.libs (by ID, from the plugin search path), makes sure every model the case names is registered
 // (loading sphplugin_<name>.so or the whole search path when needed), checks each model name against the
-// registry with its kind, and then runs the application: `operators` (sph/io/OperatorPipeline.hpp) or `isph`
-// (sph/solver/IsphCase.hpp). SIGTERM and SIGINT ask an isph run to stop cleanly (sph/io/StopRequest.hpp).
+// registry with its kind, and then runs the application: `operators` (sph/app/OperatorPipeline.hpp) or `isph`
+// (sph/app/IsphCase.hpp). SIGTERM and SIGINT ask an isph run to stop cleanly (sph/case/StopRequest.hpp).
 // --check-output reads the newest checkpoint and every file listed in VTK/*.pvd back (after a crash or kill -9).
 // Exit codes: 0 success (also after a requested stop), 1 bad input or failed health check (every problem
 // printed as file:line:col: key: message), 2 internal error.
 #include "sph/boundary/BoundaryConditionTable.hpp"
 #include "sph/core/Version.hpp"
-#include "sph/io/Case.hpp"
-#include "sph/io/Checkpoint.hpp"
-#include "sph/io/Geometry.hpp"
-#include "sph/io/OperatorPipeline.hpp"
-#include "sph/io/RunOptions.hpp"
-#include "sph/io/StopRequest.hpp"
-#include "sph/io/VtkWriter.hpp"
+#include "sph/case/Case.hpp"
+#include "sph/formats/Checkpoint.hpp"
+#include "sph/case/Geometry.hpp"
+#include "sph/app/OperatorPipeline.hpp"
+#include "sph/case/RunOptions.hpp"
+#include "sph/case/StopRequest.hpp"
+#include "sph/formats/VtkWriter.hpp"
 #include "sph/plugin/PluginLoader.hpp"
-#include "sph/solver/IsphCase.hpp"
+#include "sph/app/IsphCase.hpp"
 
 #include <omp.h>
 

@@ -7,7 +7,7 @@
 // seconds_apply,mean_neighbours), DIR/conditioning.csv, and, unless --no-plots, the PNG figures and
 // DIR/summary.md via scripts/plot_convergence.py. With --points, evaluates on the given cloud and writes
 // DIR/points.csv with per-particle values and errors.
-#include "sph/operators/AccuracyStudy.hpp"
+#include "sph/verify/AccuracyStudy.hpp"
 #include "sph/plugin/PluginLoader.hpp"
 
 #include <filesystem>

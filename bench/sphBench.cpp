@@ -12,12 +12,12 @@
 //   isph        IsphSolver<D>::step() on a periodic Taylor-Green box (3D: the same field, w = 0) (mean over --isph-steps after --isph-warmup untimed steps)
 // Writes <out>/bench.csv and <out>/bench.md.
 #include "sph/core/Lattice.hpp"
-#include "sph/io/YamlSchema.hpp"
+#include "sph/formats/YamlSchema.hpp"
 #include "sph/neighbours/NeighbourList.hpp"
 #include "sph/operators/Operator.hpp"
 #include "sph/plugin/PluginLoader.hpp"
 #include "sph/solver/IsphSolver.hpp"
-#include "sph/solver/PressurePreconditioner.hpp"
+#include "sph/linalg/PressurePreconditioner.hpp"
 
 #include <algorithm>
 #include <chrono>

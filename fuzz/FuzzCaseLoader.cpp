@@ -10,8 +10,8 @@
 // a crash, a sanitizer report, a hang, running out of memory) escapes to libFuzzer and is a finding.
 #include "FuzzScratch.hpp"
 
-#include "sph/io/Case.hpp"
-#include "sph/io/Geometry.hpp"
+#include "sph/case/Case.hpp"
+#include "sph/case/Geometry.hpp"
 
 #include <array>
 #include <cstddef>

@@ -7,7 +7,7 @@
 // escapes to libFuzzer and is a finding.
 #include "FuzzScratch.hpp"
 
-#include "sph/io/ParticleFile.hpp"
+#include "sph/formats/ParticleFile.hpp"
 #include "sph/neighbours/CoincidentParticles.hpp"
 
 #include <cstddef>

@@ -2,6 +2,11 @@ configure_file(include/sph/core/Version.hpp.in ${CMAKE_BINARY_DIR}/generated/sph
 find_package(ZLIB REQUIRED) # crc32 of checkpoint blocks (VTK links zlib too)
 file(GLOB_RECURSE SPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(libsph SHARED ${SPH_SOURCES})
+# The layers only look down (scripts/check_layers.py): a forbidden include fails the build before libsph compiles.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_custom_target(layerCheck ALL COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_layers.py
+                  ${CMAKE_CURRENT_SOURCE_DIR} COMMENT "libsph: checking that the layers only look down" VERBATIM)
+add_dependencies(libsph layerCheck)
 set_target_properties(libsph PROPERTIES OUTPUT_NAME sph EXPORT_NAME libsph)
 target_include_directories(libsph PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

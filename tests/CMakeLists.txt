@@ -45,6 +45,11 @@ add_test(NAME installedPluginTemplate
           ${CMAKE_BINARY_DIR}/install-test)
 set_tests_properties(installedPluginTemplate PROPERTIES LABELS integration TIMEOUT 600)
 
+# The layer rules of libsph (tests/layers/test_layers.sh): a forbidden include is refused by the check the build runs.
+add_test(NAME layerCheckRefusesForbiddenIncludes
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/test_layers.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/layers)
+set_tests_properties(layerCheckRefusesForbiddenIncludes PROPERTIES LABELS unit TIMEOUT 60)
+
 # sphRun end to end (tests/integration/SphRunTest.cpp): runs the built app on case directories and reads its VTK
 # output back with VTK's own reader.
 add_dependencies(integrationTests sphRun)

@@ -33,7 +33,7 @@
 //   centre at n = 20 (interior RMSE 3.75e-2 at n = 20 but 0.107 at n = 40: too few points to measure a rate),
 //   so the 3D smoke test uses the padded cloud (full supports everywhere) and region "all":
 //   n = 10 / 20 / 40: 1.28 / 0.339 / 8.60e-2, rates 1.92 and 1.98.
-#include "sph/operators/AccuracyStudy.hpp"
+#include "sph/verify/AccuracyStudy.hpp"
 
 #include "../support/StaticRegistry.hpp"
 

@@ -1,8 +1,8 @@
 // ppe.solver: auto (the default) resolves to GMRES with the amg preconditioner and to BiCGSTAB with the others;
 // an explicit solver is kept. Checked on the log's line of active modules of a short Re = 100 cavity run (ctest
 // label `integration`).
-#include "sph/io/Case.hpp"
-#include "sph/solver/IsphCase.hpp"
+#include "sph/case/Case.hpp"
+#include "sph/app/IsphCase.hpp"
 
 #include "../support/CaseCopy.hpp"
 #include "../support/StaticRegistry.hpp"

@@ -7,7 +7,7 @@
 //  - a changed configuration is refused (one line naming the key) unless --force-restart;
 //  - a run that fails its health check exits 1 naming step, field and particle, writes VTK/crash.vtp, and
 //    leaves the checkpoints as they were.
-#include "sph/io/Checkpoint.hpp"
+#include "sph/formats/Checkpoint.hpp"
 
 #include "../support/SphRunProcess.hpp"
 

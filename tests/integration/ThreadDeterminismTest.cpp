@@ -1,8 +1,8 @@
 // Results do not depend on the thread count: the Re = 100 cavity (walls, shifting, FULL_INVERSE2 PPE) run for
 // 20 steps on 1 and on 2 OpenMP threads writes byte-identical VTK files. Every parallel loop gives each particle
 // a fixed summation order, and the PPE solve's reductions are serial (ctest label `integration`).
-#include "sph/io/Case.hpp"
-#include "sph/solver/IsphCase.hpp"
+#include "sph/case/Case.hpp"
+#include "sph/app/IsphCase.hpp"
 
 #include "../support/CaseCopy.hpp"
 #include "../support/StaticRegistry.hpp"

@@ -6,8 +6,8 @@
 //  - Poiseuille flow: steady profile against the analytic parabola (< 1 % of the maximum velocity);
 //  - Taylor-Green vortices: kinetic-energy decay rate against exp(-16 pi^2 nu t) (< 1 %), and at Re = 1000 the
 //    damping of the classical projection against the theta projection.
-#include "sph/io/Case.hpp"
-#include "sph/solver/IsphCase.hpp"
+#include "sph/case/Case.hpp"
+#include "sph/app/IsphCase.hpp"
 
 #include "../support/CaseCopy.hpp"
 #include "../support/CentrelineDeviation.hpp"

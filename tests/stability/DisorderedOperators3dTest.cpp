@@ -6,7 +6,7 @@
 // bounds below (about twice the largest measured: worst component RMS 0.247 interior, 0.764 over all particles,
 // see docs/results/stability.md), and the ill-conditioned rows counted: FULL_INVERSE2 flags more rows on the
 // disordered clouds than on the lattice (measured 10 459-12 335 of 13 824, lattice 3 176), the robust model none.
-#include "sph/operators/AccuracyStudy.hpp"
+#include "sph/verify/AccuracyStudy.hpp"
 
 #include "../support/StaticRegistry.hpp"
 

@@ -2,7 +2,7 @@
 // the grid are dropped). Equal off-diagonals give the 2D Poisson matrix; unequal ones a non-symmetric,
 // upwinded convection-diffusion matrix. Used by the preconditioner and Krylov tests.
 #pragma once
-#include "sph/solver/PressurePreconditioner.hpp"
+#include "sph/linalg/PressurePreconditioner.hpp"
 
 #include <vector>
 

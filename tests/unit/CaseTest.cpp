@@ -1,8 +1,8 @@
 // Case loader: a valid case loads with defaults resolved; every kind of user error is reported with the
 // exact `file:line:col: key.path:` prefix; several errors in one case are all reported; field expressions.
 // The malformed cases live in tests/data/cases/<name>/ (each a copy of base/ with one change).
-#include "sph/io/Case.hpp"
-#include "sph/io/Geometry.hpp"
+#include "sph/case/Case.hpp"
+#include "sph/case/Geometry.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Checkpoint container: a round trip is bit-identical (NaN payloads, -0.0, denormals included); every
 // truncation and every flipped byte of a file is a one-line UserError, never a crash or a silently wrong value;
 // the directory keeps the newest K, removes leftovers of killed writers, and falls back past a corrupt newest one.
-#include "sph/io/Checkpoint.hpp"
+#include "sph/formats/Checkpoint.hpp"
 
 #include "../support/UserErrorOf.hpp"
 

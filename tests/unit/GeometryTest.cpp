@@ -1,8 +1,8 @@
 // Geometry: box lattice counts and volume sums (2D, 3D), disorder bounds and seed reproducibility, wall
 // shells and painting order, domain checks, the CSV reader (via a case and directly), VTP import.
-#include "sph/io/Geometry.hpp"
-#include "sph/io/ParticleFile.hpp"
-#include "sph/io/VtkWriter.hpp"
+#include "sph/case/Geometry.hpp"
+#include "sph/formats/ParticleFile.hpp"
+#include "sph/formats/VtkWriter.hpp"
 
 #include <gtest/gtest.h>
 

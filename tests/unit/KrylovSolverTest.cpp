@@ -1,12 +1,12 @@
 // The PPE's Krylov solvers on a non-symmetric system.
-// Bicgstab (sph/solver/Bicgstab.hpp): reaches its tolerance in the same number of iterations as Eigen's BiCGSTAB,
+// Bicgstab (sph/linalg/Bicgstab.hpp): reaches its tolerance in the same number of iterations as Eigen's BiCGSTAB,
 // gives the same bits on 1 and 2 threads, and reports non-convergence when the iteration limit is too small.
-// Gmres (sph/solver/Gmres.hpp): reaches its tolerance (true residual), also through restarts; unrestarted, it needs
+// Gmres (sph/linalg/Gmres.hpp): reaches its tolerance (true residual), also through restarts; unrestarted, it needs
 // no more products with A than BiCGSTAB (two per iteration) for the same tolerance, since it minimises the
 // residual over the space BiCGSTAB's iterate lies in; same bits on 1 and 2 threads; reports the iteration limit.
-#include "sph/solver/Bicgstab.hpp"
-#include "sph/solver/Gmres.hpp"
-#include "sph/solver/PressurePreconditioner.hpp"
+#include "sph/linalg/Bicgstab.hpp"
+#include "sph/linalg/Gmres.hpp"
+#include "sph/linalg/PressurePreconditioner.hpp"
 
 #include "../support/GridMatrix.hpp"
 

@@ -4,7 +4,7 @@
 // grow more slowly than that of ilu0 alone (and it keeps converging on the singular Neumann matrix the PPE is), ILU(0) is the exact LU where LU has no fill
 // (two decoupled non-symmetric tridiagonal blocks) and only approximate where it has (the 2D matrix, the
 // control), and "auto" picks by size.
-#include "sph/solver/PressurePreconditioner.hpp"
+#include "sph/linalg/PressurePreconditioner.hpp"
 
 #include "../support/GridMatrix.hpp"
 #include "../support/UserErrorOf.hpp"

@@ -1,6 +1,6 @@
 // RunIdentity: the canonical configuration ignores comments, formatting and the restart-neutral keys (endTime,
 // threads, progress, checkpoint) and keeps everything else; a mismatch names the first differing key or plugin.
-#include "sph/io/RunIdentity.hpp"
+#include "sph/case/RunIdentity.hpp"
 
 #include <gtest/gtest.h>
 

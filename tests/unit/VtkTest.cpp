@@ -1,6 +1,6 @@
 // VTK I/O: writeVtp files read back with VTK's own reader (points, arrays, component counts, exact values,
 // appended/zlib/UInt64 header), the .pvd collection, and the readVtpParticles round trip and its errors.
-#include "sph/io/VtkWriter.hpp"
+#include "sph/formats/VtkWriter.hpp"
 
 #include "../support/UserErrorOf.hpp"
 

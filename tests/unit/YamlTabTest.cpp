@@ -2,8 +2,8 @@
 // located `file:line:col: tab used for indentation (YAML forbids tabs; use spaces)` error, and accepts the
 // tabs YAML allows (inside values, between a key and its value, in comments, in block scalar content, on
 // continuation lines of flow collections and quoted scalars). loadYamlFile and loadCase report it.
-#include "sph/io/Case.hpp"
-#include "sph/io/YamlSchema.hpp"
+#include "sph/case/Case.hpp"
+#include "sph/formats/YamlSchema.hpp"
 
 #include <gtest/gtest.h>
 

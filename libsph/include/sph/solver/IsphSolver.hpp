@@ -34,7 +34,7 @@
 #include "sph/boundary/BoundaryCondition.hpp"
 #include "sph/operators/Operator.hpp"
 #include "sph/plugin/Registry.hpp"
-#include "sph/solver/KrylovSolver.hpp"
+#include "sph/linalg/KrylovSolver.hpp"
 
 #include <functional>
 #include <memory>
@@ -53,8 +53,8 @@ template <int D> struct IsphSettings {
   double cfl = 0.2, viscousNumber = 0.125, dtMax = 1e300, dtFixed = 0.0, referenceVelocity = 0.0;
   double ppeTolerance = 1e-8;
   int ppeMaxIterations = 2000;
-  std::string ppePreconditioner = "auto"; // auto, ilut or amg (sph/solver/PressurePreconditioner.hpp)
-  // Krylov solver of the PPE (sph/solver/KrylovSolver.hpp); the constructor resolves Auto, so it is Bicgstab or
+  std::string ppePreconditioner = "auto"; // auto, ilut or amg (sph/linalg/PressurePreconditioner.hpp)
+  // Krylov solver of the PPE (sph/linalg/KrylovSolver.hpp); the constructor resolves Auto, so it is Bicgstab or
   // Gmres afterwards.
   KrylovSolver ppeSolver = KrylovSolver::Auto;
   int ppeRestart = 30;
@@ -124,7 +124,7 @@ public:
   double referenceVelocity() const { return s_.referenceVelocity; }
   bool usesGmres() const { return s_.ppeSolver == KrylovSolver::Gmres; } // after resolving Auto
 
-  // Restart (sph/io/Checkpoint.hpp). Besides the cloud, one step hands the next: time, step count, the PPE
+  // Restart (sph/formats/Checkpoint.hpp). Besides the cloud, one step hands the next: time, step count, the PPE
   // warm start with what it is extrapolated from, and the preconditioner schedule (age, iterations of its first solve). The preconditioner's
   // factors are not part of it: after setCarriedState() the next step rebuilds them. preconditionerRebuildDue()
   // is true when the next step rebuilds them anyway, by its schedule; a run restarted from a state saved there
