@@ -543,3 +543,8 @@ TEST(CaseTest, TaylorCouetteMarkersNameTheirModelsAndParameters) {
   EXPECT_TRUE(c.geometry.regions[1].fluidInside);
   EXPECT_EQ(c.geometry.regions[2].type, RegionType::Annulus);
 }
+
+TEST(CaseTest, SelfCrossingPolygonIsRefused) {
+  expectOnlyError("polygonSelfCrossing", "constant/geometry.yaml", 11, 45, "geometry.regions[1].vertices",
+                  "polygon 'bowtie' has no inside: edges 0 and 2 cross");
+}

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
+#include <tuple>
 
 using namespace sph;
 namespace fs = std::filesystem;
@@ -363,4 +365,61 @@ TEST(GeometryTest, SphereShellsAndCylinderRings) {
   std::sort(z.begin(), z.end());
   z.erase(std::unique(z.begin(), z.end(), [](double a, double c) { return std::abs(a - c) < 1e-12; }), z.end());
   EXPECT_EQ(z.size(), 10u); // (k + 1/2) dx along the axis
+}
+
+TEST(GeometryTest, SquarePolygonWallsAreTheBoxWalls) {
+  // A polygon container around [0, 1]^2 and its fluid give the particles and boundary points of the box walls
+  // (whose boundary points are the closest points of the domain box: a corner particle's is the corner), except
+  // the four lattice sites farther than three layers from the square, behind its corners, which no fluid
+  // particle's support reaches.
+  auto build = [](bool polygon) {
+    Case c = makeCase(2, 0.1, {0, 0}, {1, 1});
+    if (polygon) {
+      Region w = shapeRegion("walls", RegionType::Polygon, {}, 1);
+      w.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+      w.layers = 3;
+      w.fluidInside = true;
+      Region f = shapeRegion("water", RegionType::Polygon, {}, 0);
+      f.vertices = w.vertices;
+      c.geometry.regions = {w, f};
+    } else {
+      Region shell = boxRegion("walls", {-0.3, -0.3}, {1.3, 1.3}, 1);
+      shell.layers = 3;
+      c.geometry.regions = {shell, boxRegion("water", {0, 0}, {1, 1})};
+    }
+    return buildParticles<2>(c);
+  };
+  const ParticleCloud<2> p = build(true), b = build(false);
+  ASSERT_EQ(p.size(), b.size() - 4);
+  int matched = 0;
+  for (Index i = 0; i < p.size(); ++i)
+    for (Index k = 0; k < b.size(); ++k)
+      if ((p.x(i) - b.x(k)).norm() < 1e-12) {
+        ++matched;
+        EXPECT_EQ(p.marker[size_t(i)], b.marker[size_t(k)]);
+        EXPECT_NEAR((p.vector("boundaryPoint").row(i) - b.vector("boundaryPoint").row(k)).norm(), 0, 1e-12);
+      }
+  EXPECT_EQ(matched, p.size());
+}
+
+TEST(GeometryTest, LShapedPolygonObstacle) {
+  // an L-shaped obstacle (a concave corner at (0.6, 0.6)) in a box of fluid: wall particles inside it, within
+  // three layers of its boundary, each with its closest boundary point on an edge
+  Case c = makeCase(2, 0.1, {0, 0}, {2, 2});
+  Region w = shapeRegion("step", RegionType::Polygon, {}, 1);
+  w.vertices = {{0.3, 0.3}, {1.5, 0.3}, {1.5, 0.6}, {0.6, 0.6}, {0.6, 1.5}, {0.3, 1.5}};
+  w.layers = 3;
+  w.fluidInside = false;
+  c.geometry.regions = {w};
+  const ParticleCloud<2> p = buildParticles<2>(c);
+  ASSERT_GT(p.size(), 0);
+  const auto& b = p.vector("boundaryPoint");
+  for (Index i = 0; i < p.size(); ++i) {
+    const Vec<2> x = p.x(i), bi = b.row(i).transpose();
+    EXPECT_LT((x - bi).norm(), 0.3 + 1e-12);
+    const bool onEdge = std::abs(bi[0] - 0.3) < 1e-12 || std::abs(bi[0] - 1.5) < 1e-12 || std::abs(bi[0] - 0.6) < 1e-12 ||
+                        std::abs(bi[1] - 0.3) < 1e-12 || std::abs(bi[1] - 1.5) < 1e-12 || std::abs(bi[1] - 0.6) < 1e-12;
+    EXPECT_TRUE(onEdge) << bi.transpose();
+  }
+  EXPECT_EQ(p.size(), 3 * 12 + 3 * 9); // the two 0.3-thick arms of the L: 3 x 12 and 3 x 9 lattice sites
 }

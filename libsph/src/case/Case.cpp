@@ -36,7 +36,7 @@ const std::vector<std::string>& operatorKindNames() {
   return n;
 }
 const std::vector<std::string>& regionTypeNames() {
-  static const std::vector<std::string> n{"box", "file", "circle", "annulus", "sphere", "cylinder"};
+  static const std::vector<std::string> n{"box", "file", "circle", "annulus", "sphere", "cylinder", "polygon"};
   return n;
 }
 
@@ -169,6 +169,31 @@ Schema schemesSchema() {
   return s;
 }
 
+// Why a polygon has no inside ("" if it has one): fewer than 3 corners, zero area, or crossing edges.
+std::string polygonProblem(const std::vector<std::vector<double>>& v) {
+  if (v.size() < 3) return std::to_string(v.size()) + " vertices";
+  double area = 0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    const auto &a = v[i], &b = v[(i + 1) % v.size()];
+    if (a.size() != 2 || b.size() != 2) return "a vertex that is not [x, y]";
+    area += a[0] * b[1] - b[0] * a[1];
+  }
+  if (!(std::abs(area) > 0)) return "zero area";
+  auto cross = [](const std::vector<double>& o, const std::vector<double>& a, const std::vector<double>& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+  };
+  const size_t n = v.size();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) {
+      if (j == i + 1 || (i == 0 && j == n - 1)) continue; // neighbouring edges share a corner
+      const auto &p = v[i], &q = v[(i + 1) % n], &r = v[j], &s = v[(j + 1) % n];
+      const double d1 = cross(p, q, r), d2 = cross(p, q, s), d3 = cross(r, s, p), d4 = cross(r, s, q);
+      if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0)
+        return "edges " + std::to_string(i) + " and " + std::to_string(j) + " cross";
+    }
+  return "";
+}
+
 // A boundary-condition parameter: a number or a list of numbers, of the declared length when the dimension is known.
 Spec::Check boundaryParameterCheck(const BoundaryParameter& p, int dim) {
   return [p, dim](const YAML::Node& v, const ErrorLocation& where, Errors& errors) {
@@ -223,6 +248,8 @@ Schema geometrySchema(int dim) {
       .optional("inner", Spec::number(), "annulus: inner radius")
       .optional("outer", Spec::number(), "annulus: outer radius")
       .optional("extent", Spec::listOf(Spec::number()).length(2), "cylinder: [zmin, zmax] along its axis (z)")
+      .optional("vertices", Spec::listOf(Spec::listOf(Spec::number()).length(2)),
+                "polygon: its corners [x, y] in order (a simple polygon; filled on the lattice of the domain)")
       .optional("fluid", Spec::oneOf({"inside", "outside"}),
                 "wall shapes: the side of the surface the fluid is on (inside: a container, outside: an obstacle)");
   Schema marker;
@@ -606,6 +633,14 @@ void extractGeometry(MapView m, const std::string& caseDir, int dim, GeometrySet
     reg.outer = r.num("outer", 0.0);
     reg.hasFluidSide = r.has("fluid");
     reg.fluidInside = r.str("fluid", "inside") == "inside";
+    if (const YAML::Node v = r.get("vertices"); v.IsSequence())
+      for (const auto& corner : v) {
+        std::vector<double> xy;
+        double c = 0;
+        if (corner.IsSequence())
+          for (const auto& e : corner) xy.push_back(yaml::parseDouble(e, c) ? c : 0.0);
+        reg.vertices.push_back(xy);
+      }
     if (r.has("name") && !names.insert(reg.name).second)
       errors.emplace_back(r.where("name"), "duplicate region name '" + reg.name + "'");
     if (r.has("disorder")) {
@@ -626,8 +661,26 @@ void extractGeometry(MapView m, const std::string& caseDir, int dim, GeometrySet
     };
     const std::string typeName = r.str("type", "box");
     if (!shape)
-      for (const char* k : {"centre", "radius", "inner", "outer", "extent", "fluid"}) refuse(k, "it belongs to the shapes circle, annulus, sphere and cylinder");
-    if (shape) {
+      for (const char* k : {"centre", "radius", "inner", "outer", "extent", "fluid", "vertices"})
+        refuse(k, "it belongs to the shapes circle, annulus, sphere, cylinder and polygon");
+    if (shape && reg.type != RegionType::Polygon) refuse("vertices", "only a polygon has vertices");
+    if (reg.type == RegionType::Polygon) {
+      for (const char* k : {"min", "max", "file", "centre", "radius", "inner", "outer", "extent"}) refuse(k, "a polygon is given by its vertices");
+      if (dim && dim != 2) errors.emplace_back(r.where("type"), "a polygon region needs a 2D case, this one is " + std::to_string(dim) + "D");
+      reg.whereShape = r.where("vertices");
+      if (!r.has("vertices")) errors.emplace_back(reg.whereShape, "missing required key 'vertices'", "the polygon's corners [x, y] in order");
+      else if (const std::string why = polygonProblem(reg.vertices); !why.empty())
+        errors.emplace_back(reg.whereShape, "polygon '" + reg.name + "' has no inside: " + why, "give at least 3 corners of a simple polygon, in order");
+      if (wallRegion) {
+        if (reg.layers <= 0) errors.emplace_back(reg.whereLayers, "missing required key 'layers'", "a wall polygon needs its number of wall layers");
+        if (!reg.hasFluidSide)
+          errors.emplace_back(r.where("fluid"), "missing required key 'fluid'",
+                              "inside (the wall is a container around the fluid) or outside (an obstacle in it)");
+      } else {
+        refuse("layers", "a fluid polygon is filled");
+        refuse("fluid", "only a wall shape has a fluid side");
+      }
+    } else if (shape) {
       for (const char* k : {"min", "max", "file"}) refuse(k, "a shape is given by centre and radius");
       if (reg.type != RegionType::Annulus) {
         refuse("inner", "only an annulus has an inner and outer radius");

@@ -113,8 +113,65 @@ template <int D> void appendShell(ShapePoints<D>& out, const Vec<D>& centre, dou
   }
 }
 
-// The particles of a shape region (rings, shells or stacked rings), or an error.
-template <int D> ParticleCloud<D> shapeParticles(const Region& reg, double dx, std::vector<UserError>& errors) {
+// ---- polygons (2D): the domain's lattice, clipped ------------------------------------------------------------
+//
+// A fluid polygon keeps the lattice sites x = domain.min + (i + 1/2) dx inside it; a wall polygon the sites on
+// its wall side (outside a container, inside an obstacle) closer to its boundary than `layers` dx. Volume dx^2.
+
+bool insidePolygon(const std::vector<std::vector<double>>& v, double x, double y) { // even-odd rule
+  bool in = false;
+  for (size_t i = 0, j = v.size() - 1; i < v.size(); j = i++)
+    if ((v[i][1] > y) != (v[j][1] > y) && x < (v[j][0] - v[i][0]) * (y - v[i][1]) / (v[j][1] - v[i][1]) + v[i][0]) in = !in;
+  return in;
+}
+
+// Closest point of the polygon's boundary to (x, y): on an edge, or a corner (behind a convex corner).
+Eigen::Vector2d closestOnPolygon(const std::vector<std::vector<double>>& v, const Eigen::Vector2d& p) {
+  Eigen::Vector2d best = p;
+  double bestD = 1e300;
+  for (size_t i = 0; i < v.size(); ++i) {
+    const Eigen::Vector2d a(v[i][0], v[i][1]), b(v[(i + 1) % v.size()][0], v[(i + 1) % v.size()][1]);
+    const Eigen::Vector2d e = b - a;
+    const double t = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+    const Eigen::Vector2d q = a + t * e;
+    if ((p - q).squaredNorm() < bestD) { bestD = (p - q).squaredNorm(); best = q; }
+  }
+  return best;
+}
+
+template <int D> ParticleCloud<D> polygonParticles(const Region& reg, const Box<D>& domain, double dx) {
+  ParticleCloud<D> out;
+  if constexpr (D == 2) {
+    const auto& v = reg.vertices;
+    const bool wall = reg.layers > 0;
+    const double reach = wall ? reg.layers * dx : 0.0;
+    Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+    for (const auto& c : v)
+      for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], c[size_t(k)]), hi[k] = std::max(hi[k], c[size_t(k)]);
+    std::vector<Vec<D>> keep;
+    const Index i0 = Index(std::floor((lo[0] - reach - domain.lo[0]) / dx)) - 1, i1 = Index(std::ceil((hi[0] + reach - domain.lo[0]) / dx)) + 1;
+    const Index j0 = Index(std::floor((lo[1] - reach - domain.lo[1]) / dx)) - 1, j1 = Index(std::ceil((hi[1] + reach - domain.lo[1]) / dx)) + 1;
+    for (Index j = j0; j <= j1; ++j)
+      for (Index i = i0; i <= i1; ++i) {
+        const Vec<D> p(domain.lo[0] + (double(i) + 0.5) * dx, domain.lo[1] + (double(j) + 0.5) * dx);
+        const bool in = insidePolygon(v, p[0], p[1]);
+        if (!wall ? in : (in != reg.fluidInside && (closestOnPolygon(v, p) - p).norm() < reach)) keep.push_back(p);
+      }
+    out.resize(Index(keep.size()));
+    for (size_t k = 0; k < keep.size(); ++k) {
+      out.setX(Index(k), keep[k]);
+      out.volume[Index(k)] = dx * dx;
+      out.marker[k] = reg.markerId;
+    }
+  }
+  return out;
+}
+
+// The particles of a shape region (rings, shells or stacked rings, or the clipped lattice of a polygon), or an
+// error.
+template <int D>
+ParticleCloud<D> shapeParticles(const Region& reg, const Box<D>& domain, double dx, std::vector<UserError>& errors) {
+  if (reg.type == RegionType::Polygon) return polygonParticles<D>(reg, domain, dx);
   ParticleCloud<D> out;
   ShapePoints<D> pts;
   const Vec<D> centre = toVec<D>(reg.centre);
@@ -156,6 +213,8 @@ template <int D> ParticleCloud<D> shapeParticles(const Region& reg, double dx, s
 
 // Closest point of a shape region's surface to x (a circle or cylinder: radial in the plane of the axis).
 template <int D> Vec<D> shapeSurfacePoint(const Region& reg, const Vec<D>& x) {
+  if constexpr (D == 2)
+    if (reg.type == RegionType::Polygon) return closestOnPolygon(reg.vertices, x);
   const Vec<D> c = toVec<D>(reg.centre);
   Vec<D> r = x - c;
   if (reg.type == RegionType::Cylinder) r[D - 1] = 0;
@@ -318,7 +377,7 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
       footprint = fp;
     } else if (reg.type != RegionType::File) {
       const size_t before = errors.size();
-      part = shapeParticles<D>(reg, dx, errors);
+      part = shapeParticles<D>(reg, domain, dx, errors);
       if (errors.size() != before) continue;
       bool fluidRegion = true;
       for (const auto& m : g.markers)

@@ -96,8 +96,9 @@ struct Marker {
   bool isFluid() const { return type == "fluid"; }
 };
 
-// box and file (any dimension); circle and annulus (2D); sphere and cylinder (3D, the cylinder's axis along z)
-enum class RegionType { Box, File, Circle, Annulus, Sphere, Cylinder };
+// box and file (any dimension); circle, annulus and polygon (2D); sphere and cylinder (3D, the cylinder's axis
+// along z)
+enum class RegionType { Box, File, Circle, Annulus, Sphere, Cylinder, Polygon };
 const std::vector<std::string>& regionTypeNames(); // in the order of RegionType
 
 struct Disorder {
@@ -122,6 +123,7 @@ struct Region {
   // fluidInside (a container) or not (an obstacle).
   std::vector<double> centre;
   double radius = 0, inner = 0, outer = 0;
+  std::vector<std::vector<double>> vertices; // polygon: [x, y] in order (either orientation)
   bool fluidInside = true;
   bool hasFluidSide = false;
   ErrorLocation where, whereMin, whereMax, whereFile, whereMarker, whereLayers, whereShape;
