@@ -242,3 +242,29 @@ TEST(Regression, DuctPoiseuille3DIsSecondOrder) {
   EXPECT_LT(runs[12]["velocity (all fluid particles)"].max, 0.02); // 0.0140 measured
   EXPECT_LT(std::abs(order("planeChannel (all fluid particles)")), 0.3); // negative control
 }
+
+// A free-slip wall in the solver: the Poiseuille case with its top wall made `slipWall` (and g = 0.2, dx = 0.05)
+// is the lower half of a channel of height 2, u = (g / nu) (y - y^2 / 2), u_max = 1 at the slip wall. Run to t = 40
+// (the slowest transient decays as exp(-nu (pi / 2)^2 t), e^-10). The no-slip profile g y (1 - y) / (2 nu) is
+// the control: the comparison tells the two apart. Measured: max 0.00082 u_max over every fluid particle, 7 s.
+TEST(Regression, FreeSlipTopWallGivesTheHalfChannelProfile) {
+  const fs::path d = test::caseCopy("poiseuille", "regression/freeSlipChannel");
+  std::ofstream(d / "constant/geometry.yaml") << "spacing: 0.05\n"
+                                                  "domain: {min: [0, 0], max: [0.5, 1], periodic: [true, false]}\n"
+                                                  "regions:\n"
+                                                  "  - {name: bottom, type: box, min: [0, -0.15], max: [0.5, 0], marker: wall}\n"
+                                                  "  - {name: top, type: box, min: [0, 1], max: [0.5, 1.15], marker: top}\n"
+                                                  "  - {name: fluid, type: box, min: [0, 0], max: [0.5, 1], marker: fluid}\n"
+                                                  "markers:\n  wall: {type: wall}\n  top: {type: slipWall}\n";
+  std::ofstream(d / "constant/physics.yaml") << "density: 1\nviscosity: 0.1\nbodyForce: [0.2, 0]\n";
+  std::ofstream(d / "system/sample.yaml") << "analytic:\n"
+                                              "  - {name: halfChannel, field: velocity, expression: [\"2 * (y - y^2 / 2)\", \"0\"]}\n"
+                                              "  - {name: noSlipChannel, field: velocity, expression: [\"y * (1 - y)\", \"0\"]}\n";
+  ASSERT_TRUE(test::replaceOnce(d / "system/controlDict.yaml", "endTime: 6", "endTime: 40"));
+  runCase(d);
+  auto dev = deviationTable(d);
+  std::cout << "free slip: half channel RMS " << dev["halfChannel (all fluid particles)"].rms << " max "
+            << dev["halfChannel (all fluid particles)"].max << "; no-slip channel max " << dev["noSlipChannel (all fluid particles)"].max << "\n";
+  EXPECT_LT(dev["halfChannel (all fluid particles)"].max, 0.01);
+  EXPECT_GT(dev["noSlipChannel (all fluid particles)"].max, 0.3);
+}
