@@ -10,6 +10,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <numeric>
 #include <tuple>
 
@@ -422,4 +424,32 @@ TEST(GeometryTest, LShapedPolygonObstacle) {
     EXPECT_TRUE(onEdge) << bi.transpose();
   }
   EXPECT_EQ(p.size(), 3 * 12 + 3 * 9); // the two 0.3-thick arms of the L: 3 x 12 and 3 x 9 lattice sites
+}
+
+TEST(GeometryTest, CsvWallParticlesCarryTheBoundaryPointOfTheirNormalAndDistance) {
+  // a ring of wall particles outside the circle r = 0.5 (a container), written with the outward normal of the
+  // fluid (radial) and the distance to the circle: the boundary point is on the circle
+  std::ostringstream csv;
+  csv << std::setprecision(17) << "x,y,nx,ny,distance,marker\n";
+  for (int k = 0; k < 12; ++k) {
+    const double a = 2 * M_PI * k / 12, r = 0.55;
+    csv << 1 + r * std::cos(a) << ',' << 1 + r * std::sin(a) << ',' << 3 * std::cos(a) << ',' << 3 * std::sin(a) << ",0.05,wall\n";
+  }
+  Case c = makeCase(2, 0.1, {0, 0}, {2, 2});
+  Region f;
+  f.name = "ring";
+  f.type = RegionType::File;
+  f.filePath = writeTemp("ring.csv", csv.str());
+  f.marker = "wall";
+  f.markerId = 1;
+  c.geometry.regions = {f};
+  const ParticleCloud<2> p = buildParticles<2>(c);
+  ASSERT_EQ(p.size(), 12);
+  for (Index i = 0; i < p.size(); ++i)
+    EXPECT_NEAR((p.vector("boundaryPoint").row(i).transpose() - Vec<2>(1, 1)).norm(), 0.5, 1e-12);
+
+  std::vector<UserError> errors;
+  readCsvParticles<2>(writeTemp("half.csv", "x,y,nx,distance\n0.5,0.5,1,0.1\n"), {}, errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(std::string(errors[0].what()).find("wall columns need all of nx, ny and distance"), std::string::npos) << errors[0].what();
 }

@@ -296,6 +296,7 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
   std::vector<double> vol;
   std::vector<int> mark;
   std::vector<int> regionOf, lineOf; // per particle: its region and (file regions) its CSV line, for messages
+  std::vector<std::optional<Vec<D>>> fileBoundary; // per particle: the boundary point its file gives, if any
 
   for (size_t r = 0; r < g.regions.size(); ++r) {
     const Region& reg = g.regions[r];
@@ -427,6 +428,7 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
         mark[w] = mark[i];
         regionOf[w] = regionOf[i];
         lineOf[w] = lineOf[i];
+        fileBoundary[w] = fileBoundary[i];
         ++w;
       }
       site.resize(w);
@@ -435,6 +437,7 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
       mark.resize(w);
       regionOf.resize(w);
       lineOf.resize(w);
+      fileBoundary.resize(w);
     }
 
     std::mt19937_64 rng(reg.disorder ? reg.disorder->seed : 0);
@@ -451,6 +454,8 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
       mark.push_back(part.marker[size_t(i)]);
       regionOf.push_back(int(r));
       lineOf.push_back(size_t(i) < partLines.size() ? partLines[size_t(i)] : 0);
+      fileBoundary.push_back(part.hasVector("boundaryPoint") ? std::optional<Vec<D>>(part.vector("boundaryPoint").row(i).transpose())
+                                                             : std::nullopt);
     }
   }
 
@@ -498,7 +503,8 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
       Vec<D> b = pos[i];
       const Region& reg = g.regions[size_t(regionOf[i])];
       if (wallId[mark[i]]) {
-        if (reg.type != RegionType::Box && reg.type != RegionType::File) b = shapeSurfacePoint<D>(reg, pos[i]);
+        if (fileBoundary[i]) b = *fileBoundary[i]; // the file's normal and distance
+        else if (reg.type != RegionType::Box && reg.type != RegionType::File) b = shapeSurfacePoint<D>(reg, pos[i]);
         else
           for (int k = 0; k < D; ++k)
             if (!domain.periodic[size_t(k)]) b[k] = std::clamp(b[k], domain.lo[k], domain.hi[k]);

@@ -99,7 +99,8 @@ ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOpt
   if (D == 3) valid.push_back("z");
   valid.push_back("volume");
   valid.push_back("marker");
-  int axisCol[3] = {-1, -1, -1}, volumeCol = -1, markerCol = -1;
+  const char* normals[3] = {"nx", "ny", "nz"};
+  int axisCol[3] = {-1, -1, -1}, volumeCol = -1, markerCol = -1, normalCol[3] = {-1, -1, -1}, distanceCol = -1;
   const std::vector<Field> header = splitCsv(line);
   bool headerOk = true;
   for (size_t c = 0; c < header.size(); ++c) {
@@ -109,11 +110,16 @@ ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOpt
       if (h == axes[k]) slot = &axisCol[k];
     if (h == "volume") slot = &volumeCol;
     if (h == "marker") slot = &markerCol;
+    for (int k = 0; k < D; ++k)
+      if (h == normals[k]) slot = &normalCol[k];
+    if (h == "distance") slot = &distanceCol;
     if (!slot) {
       headerOk = false;
       if (D == 2 && h == "z")
         fail(1, header[c].column, "dimension mismatch: the file has a column 'z' but the case is 2-dimensional");
-      else fail(1, header[c].column, "unknown column '" + h + "'", "valid: x, y" + std::string(D == 3 ? ", z" : "") + ", volume, marker");
+      else fail(1, header[c].column, "unknown column '" + h + "'",
+                "valid: x, y" + std::string(D == 3 ? ", z" : "") + ", volume, marker, nx, ny" + std::string(D == 3 ? ", nz" : "") +
+                    ", distance");
       continue;
     }
     if (*slot >= 0) {
@@ -129,9 +135,18 @@ ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOpt
       fail(1, 1, std::string("missing column '") + axes[k] + "'" +
                      (k == 2 ? " (dimension mismatch: the case is 3-dimensional)" : ""));
     }
+  // Wall geometry: the outward normal of the fluid (from the boundary into the wall) and the distance to the
+  // boundary, all or none: the particle's closest boundary point is x - distance n / |n|.
+  const bool anyWallColumn = distanceCol >= 0 || std::any_of(normalCol, normalCol + D, [](int c) { return c >= 0; });
+  const bool wallColumns = distanceCol >= 0 && std::all_of(normalCol, normalCol + D, [](int c) { return c >= 0; });
+  if (anyWallColumn && !wallColumns) {
+    headerOk = false;
+    fail(1, 1, std::string("wall columns need all of nx, ny") + (D == 3 ? ", nz" : "") + " and distance",
+         "the outward normal of the fluid and the distance to the boundary surface");
+  }
   if (!headerOk) return cloud;
 
-  std::vector<Vec<D>> pos;
+  std::vector<Vec<D>> pos, boundary;
   std::vector<double> vol;
   std::vector<int> mark;
   int lineNo = 1;
@@ -183,6 +198,21 @@ ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOpt
         fail(lineNo, mf.column, "marker '" + mf.text + "' is not defined", names.empty() ? "" : "valid: " + names);
       }
     }
+    Vec<D> b = p;
+    if (wallColumns) {
+      Vec<D> n;
+      double dist = 0;
+      for (int k = 0; k < D; ++k) number(normalCol[k], normals[k], n[k]);
+      if (number(distanceCol, "distance", dist) && !(dist >= 0)) {
+        ok = false;
+        fail(lineNo, f[size_t(distanceCol)].column, "distance must be >= 0, got " + f[size_t(distanceCol)].text);
+      }
+      if (ok && !(n.norm() > 0)) {
+        ok = false;
+        fail(lineNo, f[size_t(normalCol[0])].column, "the normal (nx, ny" + std::string(D == 3 ? ", nz" : "") + ") is zero");
+      }
+      if (ok) b = p - dist * n.normalized();
+    }
     if (ok && !opt.lo.empty()) {
       for (int k = 0; k < D; ++k)
         if (p[k] < opt.lo[size_t(k)] || p[k] > opt.hi[size_t(k)]) {
@@ -195,6 +225,7 @@ ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOpt
     }
     if (!ok) continue;
     pos.push_back(p);
+    boundary.push_back(b);
     vol.push_back(v);
     mark.push_back(m);
     if (lines) lines->push_back(lineNo);
@@ -204,6 +235,10 @@ ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOpt
     cloud.setX(Index(i), pos[i]);
     cloud.volume[Index(i)] = vol[i];
     cloud.marker[i] = mark[i];
+  }
+  if (wallColumns) {
+    auto& bp = cloud.vector("boundaryPoint");
+    for (size_t i = 0; i < pos.size(); ++i) bp.row(Index(i)) = boundary[i].transpose();
   }
   return cloud;
 }

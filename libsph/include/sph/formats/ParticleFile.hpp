@@ -2,7 +2,9 @@
 //
 // Format: a header line naming the columns, then one particle per line, comma separated. Columns (any
 // order, exact names): x, y, z (z only and always in 3D), optional volume (> 0; default = options value),
-// optional marker (an integer id or a marker name; default = options value). Blank lines and lines starting
+// optional marker (an integer id or a marker name; default = options value), and for wall particles optionally
+// nx, ny[, nz] and distance together: the outward normal of the fluid at the closest boundary point and the
+// distance to it, stored as the vector field "boundaryPoint" = x - distance n / |n|. Blank lines and lines starting
 // with '#' after the header are skipped. Every problem (unknown/missing/duplicate column, wrong field count,
 // non-number, NaN/inf, particle outside the bounds, unknown marker) is a UserError at `file:line:col`.
 #pragma once
