@@ -571,15 +571,10 @@ template <int D> void benchIsph(const Options& o, const Registry& reg, double si
     const double faults = faults1 - faults0;
     const double steps = double(o.isphSteps), mean = total / steps;
     auto ms = [&](double x) { return fmt(x / steps * 1e3); };
-    res.add({"isph", D, n, t, "TaylorGreen/" + pc + (solver.usesGmres() ? "/gmres" : "") + toleranceTag, mean, mean / double(n) * 1e6,
-             {{"neighbours_ms", ms(sum.neighbours)},
-              {"stencils_ms", ms(sum.stencils)},
-              {"walls_ms", ms(sum.walls)},
-              {"ppeAssembly_ms", ms(sum.ppeAssembly)},
-              {"ppeSolve_ms", ms(sum.ppeSolve)},
-              {"shifting_ms", ms(sum.shifting)},
-              {"other_ms", ms(sum.other)},
-              {"ppe_iterations", fmt(iters / steps, 3)},
+    std::vector<std::pair<std::string, std::string>> extra; // one column per step module
+    for (const auto& [name, seconds] : sum.parts) extra.emplace_back(name + "_ms", ms(seconds));
+    for (auto& kv : std::vector<std::pair<std::string, std::string>>{
+             {"ppe_iterations", fmt(iters / steps, 3)},
               {"ppe_converged", converged ? "yes" : "no"},
               {"warmup_step_s", fmt(warmSec)},
               {"warmup_ppe_iterations", std::to_string(warm.ppeIterations)},
@@ -588,7 +583,10 @@ template <int D> void benchIsph(const Options& o, const Registry& reg, double si
               {"rss_method", rss.method()},
               {"cpu_user_per_wall", fmt((u1 - u0) / total, 3)},
               {"cpu_sys_per_wall", fmt((s1 - s0) / total, 3)},
-              {"minor_faults_per_step", fmt(faults / steps)}}});
+              {"minor_faults_per_step", fmt(faults / steps)}})
+      extra.push_back(std::move(kv));
+    res.add({"isph", D, n, t, "TaylorGreen/" + pc + (solver.usesGmres() ? "/gmres" : "") + toleranceTag, mean, mean / double(n) * 1e6,
+             std::move(extra)});
   }
 }
 

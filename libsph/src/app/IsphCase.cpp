@@ -51,8 +51,8 @@ struct DriverState {
     w.u64(pvdEntries.size());
     for (const auto& [t, f] : pvdEntries) w.f64(t).str(f);
     w.u64(logBytes);
-    for (double x : {total.neighbours, total.stencils, total.walls, total.ppeAssembly, total.ppeSolve, total.shifting, total.other})
-      w.f64(x);
+    w.u64(total.parts.size());
+    for (const auto& [name, seconds] : total.parts) w.str(name).f64(seconds);
     w.f64(wallBefore);
     return w.take();
   }
@@ -69,9 +69,12 @@ struct DriverState {
       d.pvdEntries.emplace_back(t, r.str());
     }
     d.logBytes = r.u64();
-    for (double* x : {&d.total.neighbours, &d.total.stencils, &d.total.walls, &d.total.ppeAssembly, &d.total.ppeSolve,
-                      &d.total.shifting, &d.total.other})
-      *x = r.f64();
+    const std::uint64_t parts = r.u64();
+    if (parts > r.remaining() / 12) r.fail("corrupt timing count");
+    for (std::uint64_t k = 0; k < parts; ++k) {
+      const std::string name = r.str();
+      d.total.add(name, r.f64());
+    }
     d.wallBefore = r.f64();
     r.expectEnd();
     return d;
@@ -403,15 +406,15 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   const StepTimings& total = st.total;
   const double wall = wallSeconds();
   {
-    std::ofstream t(c.path("postProcessing/timings.csv"));
-    t << "module,seconds\nneighbours," << total.neighbours << "\nstencils," << total.stencils << "\nwalls," << total.walls
-      << "\nppe_assembly," << total.ppeAssembly << "\nppe_solve," << total.ppeSolve << "\nshifting," << total.shifting
-      << "\nother_step," << total.other << "\noutput_and_setup," << wall - total.total() << "\ntotal," << wall << "\n";
+    std::ofstream t(c.path("postProcessing/timings.csv")); // one row per step module, as the log lists them
+    t << "module,seconds\n";
+    for (const auto& [name, seconds] : total.parts) t << name << ',' << seconds << '\n';
+    t << "output_and_setup," << wall - total.total() << "\ntotal," << wall << "\n";
   }
   log << "isph: " << solver.stepCount() << " steps to t = " << solver.time() << (steady ? " (steady)" : "") << " in "
-      << std::setprecision(4) << wall << " s: neighbours " << total.neighbours << ", stencils " << total.stencils
-      << ", walls " << total.walls << ", PPE assembly " << total.ppeAssembly << ", PPE solve " << total.ppeSolve
-      << ", shifting " << total.shifting << ", other " << total.other << ", output/setup " << wall - total.total() << "\n";
+      << std::setprecision(4) << wall << " s:";
+  for (const auto& [name, seconds] : total.parts) log << " " << name << " " << seconds << ",";
+  log << " output/setup " << wall - total.total() << "\n";
 
   auto dev = sampler.compare(cloud, Uref > 0 ? Uref : 1.0);
   for (const auto& cmp : c.sample.analytic) dev.push_back(compareWithExact<D>(cmp, cloud, isFluid, solver.time(), Uref > 0 ? Uref : 1.0));

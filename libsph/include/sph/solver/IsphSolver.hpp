@@ -82,12 +82,25 @@ template <int D> struct Boundaries {
   }
 };
 
+// Seconds per part of the step, by step-module name in step order (sph/solver/StepModule.hpp), and "other" (the
+// time step, the cell order, the statistics).
 struct StepTimings {
-  double neighbours = 0, stencils = 0, walls = 0, ppeAssembly = 0, ppeSolve = 0, shifting = 0, other = 0;
-  double total() const { return neighbours + stencils + walls + ppeAssembly + ppeSolve + shifting + other; }
+  std::vector<std::pair<std::string, double>> parts;
+  void add(const std::string& name, double seconds) {
+    for (auto& [n, t] : parts)
+      if (n == name) {
+        t += seconds;
+        return;
+      }
+    parts.emplace_back(name, seconds);
+  }
+  double total() const {
+    double t = 0;
+    for (const auto& p : parts) t += p.second;
+    return t;
+  }
   StepTimings& operator+=(const StepTimings& o) {
-    neighbours += o.neighbours; stencils += o.stencils; walls += o.walls; ppeAssembly += o.ppeAssembly;
-    ppeSolve += o.ppeSolve; shifting += o.shifting; other += o.other;
+    for (const auto& [n, t] : o.parts) add(n, t);
     return *this;
   }
 };
@@ -115,7 +128,7 @@ public:
   long stepCount() const { return step_; }
   void setTime(double t, long step) { time_ = t; step_ = step; }
   const std::vector<char>& isFluid() const { return isFluid_; }
-  // Names of the modules the step runs (for the log): "predictor(viscous)", "ppe", "shifting", ...
+  // The modules the step runs, in order, as the log shows them: "neighbours", "viscosity(FULL_INVERSE2)", ...
   std::vector<std::string> activeModules() const;
   double kineticEnergy() const;
   // Velocity of every particle with walls holding their no-slip extension (for probes and output).
@@ -143,7 +156,6 @@ public:
 
 private:
   void useOrder(std::vector<Index> order); // the particle order of the next steps (see step 0)
-  Eigen::Matrix<double, D, Eigen::Dynamic> concentrationGradient(const NeighbourList<D>& nl) const; // step 7
   struct Impl;
   std::unique_ptr<Impl> impl_;
   IsphSettings<D> s_;

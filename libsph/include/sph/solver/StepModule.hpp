@@ -1,0 +1,119 @@
+// StepModule<D>: one part of the ISPH step (sph/solver/IsphSolver.hpp describes the method).
+//
+// The step is an ordered list of modules assembled from the scene: each registered module is asked whether the
+// scene needs it (its factory returns nullptr otherwise), so a scene runs only its parts, e.g. no viscous term
+// when nu = 0, no wall module in a periodic box, no shifting when it is off. The log's module list, the timing
+// columns (log, postProcessing/timings.csv, sphBench) and IsphSolver::activeModules() all come from this list.
+//
+// A module is one file in libsph/src/solver/modules/ with one registration line,
+//     SPH_STEP_MODULE(ViscousTerm, "viscosity", 400);
+// the number is its place in the step (smaller runs first). It reads and writes the step's state (StepState):
+// the cloud, the neighbour list, the stencils, the predicted velocity, ...; what lives from step to step (the
+// particle order, the wall set-up, the pressure solve's warm start and preconditioner) is in SolverState.
+#pragma once
+#include "sph/boundary/BoundaryCondition.hpp"
+#include "sph/linalg/PressurePreconditioner.hpp"
+#include "sph/operators/Operator.hpp"
+#include "sph/operators/PointInterpolation.hpp"
+#include "sph/operators/Stencil.hpp"
+#include "sph/solver/IsphSolver.hpp"
+
+#include <array>
+#include <chrono>
+#include <functional>
+#include <optional>
+
+namespace sph {
+
+// What one step hands the next (owned by IsphSolver; the wall and order data are renewed by its useOrder).
+template <int D> struct SolverState {
+  std::unique_ptr<Operator<D>> ppeLaplacian, viscousLaplacian, gradient;
+  bool sameLaplacian = false;
+  // Cell order (step 0): order[k] is the caller's index of the particle the step calls k. fluid, walls and
+  // the wall data are in cell order. Identity when reordering is off.
+  std::vector<Index> order, inverseOrder; // inverseOrder[order[k]] = k
+  std::vector<char> fluid;
+  std::vector<Index> walls;                   // indices (cell order) of wall particles; k-th wall particle = wall slot k
+  std::vector<Vec<D>> mirror;                 // per wall slot: its mirror point 2 b - x
+  std::vector<Vec<D>> wallAcceleration;       // per wall slot: a(b) of its model (pressure condition)
+  std::vector<WallPoints<D>> wallPoints;      // per model: the wall particles it owns (cell order)
+  std::vector<std::vector<size_t>> wallSlots; // per model: the wall slot of each owned particle
+  Eigen::VectorXd pressureGuess;              // warm start: the last solution (caller's order)
+  Eigen::VectorXd lastPressure;               // the solution before it
+  double lastDt = 0;
+  std::unique_ptr<PressurePreconditioner> preconditioner; // refreshed every ppePreconditionerInterval steps
+  long preconditionerAge = 1 << 30;
+  Index lastPairCount = 0;          // the last neighbour list's pairs (its size hint for the next one)
+  int preconditionerIterations = 0; // iterations of the first solve after the last refresh
+};
+
+// One step's working data, in cell order.
+template <int D> struct StepState {
+  const IsphSettings<D>& settings;
+  SolverState<D>& solver;
+  const Boundaries<D>& boundaries;
+  ParticleCloud<D>& cloud;
+  StepInfo& info;
+  Index n = 0;
+  double h = 0, dt = 0;
+  NeighbourList<D> neighbours;
+  Stencil ppeLaplacian, ownViscousLaplacian, gradient;
+  const Stencil* viscousLaplacian = nullptr;
+  Eigen::Matrix<double, D, Eigen::Dynamic> concentrationGradient; // shifting, from the pair geometry
+  PointInterpolation<D> ties;                                      // walls: fluid values at the mirror points
+  // Gives the wall particles their boundary-condition values of a velocity field (a no-op without walls).
+  std::function<void(typename ParticleCloud<D>::VectorField&)> extendToWalls = [](auto&) {};
+  std::optional<typename ParticleCloud<D>::VectorField> predicted; // u* (predictor terms add to it)
+  Eigen::VectorXd divergence;                                       // of the velocity the projection corrects
+  std::array<Eigen::VectorXd, D> pressureGradient;                  // grad p of this step (shifting's correction)
+
+  // u*, starting from u (with its wall values) the first time it is asked for.
+  typename ParticleCloud<D>::VectorField& predictedVelocity() {
+    if (!predicted) predicted = cloud.vector("velocity");
+    return *predicted;
+  }
+  // Seconds since the last mark, added to the timing `name` (for modules with several timed parts).
+  void split(const std::string& name);
+  std::chrono::steady_clock::time_point mark = std::chrono::steady_clock::now();
+};
+
+template <int D> class StepModule {
+public:
+  virtual ~StepModule() = default;
+  virtual void run(StepState<D>& state) = 0;
+  // For the log's module list: the name with the module's choices, e.g. "viscosity(FULL_INVERSE2)".
+  virtual std::string describe() const = 0;
+};
+
+// What a factory is told about the scene.
+template <int D> struct StepScene {
+  const IsphSettings<D>& settings;
+  bool walls = false;        // the scene has wall particles
+  std::vector<std::string> wallModels; // their markers and models, for the log
+  std::string preconditioner; // the PPE preconditioner's name
+  bool gmres = false;         // the PPE solver is GMRES (else BiCGSTAB)
+};
+
+template <int D> struct StepModuleEntry {
+  std::string name; // timing column
+  int position = 0;
+  std::function<std::unique_ptr<StepModule<D>>(const StepScene<D>&)> make; // nullptr: the scene does not need it
+};
+
+// Registered modules, by position.
+template <int D> const std::vector<StepModuleEntry<D>>& stepModules();
+template <int D> void addStepModule(StepModuleEntry<D> entry);
+
+// Model<D>::create(scene) returns the module or nullptr.
+template <template <int> class Module> bool registerStepModule(const std::string& name, int position) {
+  addStepModule<2>({name, position, [](const StepScene<2>& s) { return Module<2>::create(s); }});
+  addStepModule<3>({name, position, [](const StepScene<3>& s) { return Module<3>::create(s); }});
+  return true;
+}
+
+#define SPH_STEP_MODULE_CAT2(a, b) a##b
+#define SPH_STEP_MODULE_CAT(a, b) SPH_STEP_MODULE_CAT2(a, b)
+#define SPH_STEP_MODULE(Module, name, position)                                                              \
+  static const bool SPH_STEP_MODULE_CAT(sph_step_module_, __LINE__) = ::sph::registerStepModule<Module>(name, position)
+
+} // namespace sph

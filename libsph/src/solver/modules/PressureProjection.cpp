@@ -1,0 +1,300 @@
+// Step module "projection", always: the pressure Poisson equation and the projection (steps 5-6 of
+// sph/solver/IsphSolver.hpp). u* (with its wall values) gives the right-hand side rho / (theta dt) div w*,
+// w* = u + theta (u* - u); fluid rows take the PPE Laplacian stencil, wall rows the Neumann ties of their
+// boundary-condition models; the solve is warm-started and preconditioned (SolverState keeps both between
+// steps); then u = u* - (dt / rho) grad p, and the particles move with the divergence-free velocity. Timed as
+// ppeAssembly, ppeSolve and projection.
+#include "sph/core/InterleavedSum.hpp"
+#include "sph/linalg/Bicgstab.hpp"
+#include "sph/linalg/Gmres.hpp"
+#include "sph/solver/StepModule.hpp"
+
+#include <algorithm>
+
+namespace sph {
+
+namespace {
+// A + c s w^T applied matrix-free (the PPE with its zero-mean constraint; see step 5). Rows in parallel, each
+// summed in column order, and w.x in fixed blocks: the same bits for any thread count.
+struct ConstrainedOperator {
+  const PpeMatrix& A;
+  const Eigen::VectorXd& w;
+  const Eigen::VectorXd& s;
+  double c;
+  Eigen::Index rows() const { return A.rows(); }
+  void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+    const Index n = A.rows();
+    y.resize(n);
+    const double cwx = c * bicgstab_detail::dot(w, x);
+    const int* outer = A.outerIndexPtr();
+    const int* inner = A.innerIndexPtr();
+    const double* value = A.valuePtr();
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      y[i] = interleavedSum(outer[i], outer[i + 1], [&](int q) { return value[q] * x[inner[q]]; }) + cwx * s[i];
+    }
+  }
+  Eigen::VectorXd operator*(const Eigen::VectorXd& x) const {
+    Eigen::VectorXd y;
+    apply(x, y);
+    return y;
+  }
+};
+
+// The PPE of step 5, assembled straight into CSR (rows in particle order, columns sorted within each row).
+struct PpeSystem {
+  PpeMatrix A;
+  Eigen::VectorXd b, w, rowSign; // right-hand side, zero-mean weights, -1 on fluid rows and +1 on wall rows
+  double fluidDiagonal = 1;      // mean fluid diagonal: the scale of the wall rows and of the constraint
+};
+
+template <class Ties, class WallRhs, class Volume>
+PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const std::vector<Index>& walls,
+                      const Ties& ties, const Eigen::VectorXd& div, double rhoOverDt, WallRhs wallRhs,
+                      const Volume& volume) {
+  const Index n = lap.rows();
+  PpeSystem sys;
+  std::vector<Index> wallSlot(size_t(n), -1);
+  for (size_t k = 0; k < walls.size(); ++k) wallSlot[size_t(walls[k])] = Index(k);
+  // Filled in place in the matrix's own CSR arrays (no second copy at the peak of the step).
+  sys.A.resize(n, n);
+  int* outer = sys.A.outerIndexPtr();
+  outer[0] = 0;
+  for (Index i = 0; i < n; ++i) {
+    const Index k = wallSlot[size_t(i)];
+    const Index len = fluid[size_t(i)] ? lap.end(i) - lap.begin(i) + 1
+                      : k >= 0          ? ties.offset[size_t(k) + 1] - ties.offset[size_t(k)] + 1
+                                        : 1;
+    outer[size_t(i) + 1] = outer[size_t(i)] + int(len);
+  }
+  sys.A.resizeNonZeros(outer[n]);
+  int* inner = sys.A.innerIndexPtr();
+  double* value = sys.A.valuePtr();
+  Eigen::VectorXd diag = Eigen::VectorXd::Zero(n);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    int q = outer[size_t(i)];
+    if (fluid[size_t(i)]) { // -(Laplacian row): off-diagonal -a_ij, diagonal +sum_j a_ij, inserted in column order
+      double d = 0;
+      for (Index p = lap.begin(i); p < lap.end(i); ++p) d += lap.weight(0, p);
+      diag[i] = d;
+      bool placed = false;
+      for (Index p = lap.begin(i); p < lap.end(i); ++p) {
+        if (!placed && lap.neighbour(p) > i) { inner[size_t(q)] = int(i); value[size_t(q++)] = d; placed = true; }
+        inner[size_t(q)] = lap.neighbour(p);
+        value[size_t(q++)] = -lap.weight(0, p);
+      }
+      if (!placed) { inner[size_t(q)] = int(i); value[size_t(q)] = d; }
+    } else { // wall tie p_w - sum psi_wk p_k (unscaled here), sorted by column
+      std::vector<std::pair<int, double>> row{{int(i), 1.0}};
+      const Index k = wallSlot[size_t(i)];
+      if (k >= 0)
+        for (Index t = ties.offset[size_t(k)]; t < ties.offset[size_t(k) + 1]; ++t)
+          row.emplace_back(int(ties.source[size_t(t)]), -ties.weight[size_t(t)]);
+      std::sort(row.begin(), row.end());
+      for (const auto& [j, v] : row) { inner[size_t(q)] = j; value[size_t(q++)] = v; }
+    }
+  }
+  // Serial sums: the same result for every thread count.
+  double fluidDiag = 0, totalVolume = 0;
+  Index nf = 0;
+  sys.w = Eigen::VectorXd::Zero(n);
+  sys.rowSign = Eigen::VectorXd::Ones(n);
+  sys.b = Eigen::VectorXd::Zero(n);
+  double meanB = 0;
+  for (Index i = 0; i < n; ++i)
+    if (fluid[size_t(i)]) {
+      fluidDiag += std::abs(diag[i]);
+      sys.w[i] = volume[i];
+      totalVolume += volume[i];
+      sys.rowSign[i] = -1.0;
+      sys.b[i] = rhoOverDt * div[i];
+      meanB += sys.b[i];
+      ++nf;
+    }
+  fluidDiag = nf > 0 && fluidDiag > 0 ? fluidDiag / double(nf) : 1.0;
+  meanB /= double(std::max<Index>(nf, 1));
+  sys.w /= totalVolume > 0 ? totalVolume : 1.0;
+  sys.fluidDiagonal = fluidDiag;
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) { // row by row, no sums: parallel
+    if (fluid[size_t(i)]) { sys.b[i] = -(sys.b[i] - meanB); continue; } // zero-mean, negated with the row
+    for (int q = outer[size_t(i)]; q < outer[size_t(i) + 1]; ++q) value[size_t(q)] *= fluidDiag;
+    const Index k = wallSlot[size_t(i)];
+    sys.b[i] = k >= 0 ? fluidDiag * wallRhs(size_t(k)) : 0.0;
+  }
+  return sys;
+}
+
+// v in the order of `order`: out[k] = v[order[k]] (gather), and back: out[order[k]] = v[k] (scatter).
+Eigen::VectorXd gather(const Eigen::VectorXd& v, const std::vector<Index>& order) {
+  Eigen::VectorXd out(v.size());
+#pragma omp parallel for schedule(static)
+  for (size_t k = 0; k < order.size(); ++k) out[Index(k)] = v[order[k]];
+  return out;
+}
+void scatter(const Eigen::VectorXd& v, const std::vector<Index>& order, Eigen::VectorXd& out) { // into out's storage
+  out.resize(v.size());
+#pragma omp parallel for schedule(static)
+  for (size_t k = 0; k < order.size(); ++k) out[order[k]] = v[Index(k)];
+}
+
+} // namespace
+
+template <int D> class PressureProjection : public StepModule<D> {
+public:
+  explicit PressureProjection(const StepScene<D>& scene)
+      : text_(std::string("ppe(") + (scene.gmres ? "GMRES(" + std::to_string(scene.settings.ppeRestart) + ")" : std::string("BiCGSTAB")) +
+              "+" + scene.preconditioner + "), projection") {}
+  static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) { return std::make_unique<PressureProjection>(scene); }
+  std::string describe() const override { return text_; }
+  void run(StepState<D>& st) override;
+
+private:
+  std::string text_;
+};
+
+template <int D> void PressureProjection<D>::run(StepState<D>& st) {
+  const auto& s_ = st.settings;
+  auto& im = st.solver;
+  auto& info = st.info;
+  auto& X = st.cloud;
+  const Index n = st.n;
+  const double dt = st.dt, rho = s_.density;
+  const auto& fluid = im.fluid;
+  const auto& walls = im.walls;
+  const auto& mirror = im.mirror;
+  const auto& ties = st.ties;
+  const Stencil& lapP = st.ppeLaplacian;
+  const Stencil& grad = st.gradient;
+  auto& u = X.vector("velocity");
+  auto& p = X.scalar("pressure");
+  auto& us = st.predictedVelocity();
+  st.neighbours.releasePairGeometry(); // the PPE phase does not hold r_ij, w and the grad-w factor
+  st.extendToWalls(us);
+  const bool gmresSolver = s_.ppeSolver == KrylovSolver::Gmres;
+  // theta projection (step 5-6): the PPE makes w = u^n + theta (u^n+1 - u^n) divergence-free
+  const double theta = s_.projectionTheta;
+  const Eigen::VectorXd div = theta == 1.0 ? divergence(grad, us) : divergence(grad, u + theta * (us - u));
+  st.split("projection"); // (the divergence)
+
+  // 5. PPE: fluid rows from the Laplacian stencil, wall rows tie p_w to the mirror-point interpolation.
+  // Null space. Every row sums to zero, so constants are the null space, and the matrix being non-symmetric,
+  // a zero-mean right-hand side is only nearly compatible. The system is closed with the zero-mean constraint
+  // as a rank-one term: (A + s w^T) p = b, w = fluid volumes / total, s = the rows' signs times their scale.
+  // Its solution satisfies A p = b - lambda s with lambda = w^T p: the incompatibility is spread uniformly over
+  // all equations, as a Lagrange multiplier would. (Tried and rejected: pinning one fluid particle or one wall
+  // tie puts the incompatibility into one equation and wrecked the flow there; a diagonal shift turned the wall
+  // ties into Robin conditions at fine resolution.) Fluid rows hold -Laplacian (positive diagonal, the sign
+  // algebraic multigrid needs); wall tie rows are scaled by the mean fluid diagonal so that all rows have the
+  // same magnitude.
+  const PpeSystem sys = assemblePpe(lapP, fluid, walls, ties, div, rho / (theta * dt),
+                                    [&](size_t k) {
+                                      const Vec<D> f = s_.bodyForce - im.wallAcceleration[k];
+                                      return rho * f.dot(X.x(walls[k]) - mirror[k]);
+                                    },
+                                    X.volume);
+  const Eigen::VectorXd& b = sys.b;
+  const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.fluidDiagonal};
+  st.split("ppeAssembly");
+  // BiCGSTAB (sph/linalg/Bicgstab.hpp) or GMRES (Gmres.hpp) with a preconditioner (ilu0, ilut or amg, PressurePreconditioner.hpp) that is
+  // reused for several steps: the particles move by a fraction of dx per step, so an earlier step's
+  // preconditioner stays a good one. It is refreshed every ppePreconditionerInterval steps, or when the
+  // iteration count doubles.
+  // The warm start is kept in the caller's order (like the checkpointed state), and taken into cell order here.
+  if (im.pressureGuess.size() != n) im.pressureGuess = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd guess = im.pressureGuess;
+  // linear extrapolation in time (ppe.warmStart: extrapolated): measured 6 % fewer iterations on the Re = 100
+  // cavity (12.3 -> 11.5 per step), but 40 % more products on the Re = 1000 cavity (restart segment t = 45-45.5,
+  // GMRES 1e-2: 16.0 against 11.4 at theta 1, 22.3 against 13.2 at theta 0.6), whose pressure is noisier from
+  // step to step
+  // The mean of the last two (ppe.warmStart: average): at theta < 1 the divergence left in u^n+1 is -(1 - theta) /
+  // theta that of u^n, so the pressure that removes it alternates from step to step, and the mean of two
+  // consecutive solutions is closer to the next one than either (Re = 1000 restart segment, theta 0.6: 14.6
+  // products per step against 16.0 from the previous pressure, and 15.2 from the one before it).
+  using WarmStart = typename IsphSettings<D>::WarmStart;
+  if (im.lastPressure.size() == n) {
+    if (s_.ppeWarmStart == WarmStart::Extrapolated && im.lastDt > 0) // p(t+dt) ~ p + dt/dt_last (p - p_last)
+      guess += (dt / im.lastDt) * (im.pressureGuess - im.lastPressure);
+    else if (s_.ppeWarmStart == WarmStart::Average)
+      guess = 0.5 * (im.pressureGuess + im.lastPressure);
+  }
+  guess = gather(guess, im.order);
+  if (!guess.allFinite()) guess.setZero(); // an overflowing extrapolation must not poison the solve
+  Eigen::VectorXd pn = guess;
+  const double bNorm = b.norm();
+  if (!std::isfinite(bNorm)) { // a non-finite right-hand side (a blown-up predictor) is a failed solve, not a zero one
+    info.ppeConverged = false;
+    info.ppeResidual = bNorm;
+  } else if (bNorm > 0) {
+    auto solveOnce = [&](Eigen::VectorXd& x) {
+      const BicgstabResult r = gmresSolver ? gmres(Ac, b, x, *im.preconditioner, s_.ppeMaxIterations, s_.ppeTolerance, s_.ppeRestart)
+                                           : bicgstab(Ac, b, x, *im.preconditioner, s_.ppeMaxIterations, s_.ppeTolerance);
+      return std::make_pair(r.converged, r.iterations);
+    };
+    bool fresh = false;
+    const bool scheduled = im.preconditionerAge >= s_.ppePreconditionerInterval;
+    if (scheduled) { // the schedule also renews the cell order (step 0)
+      im.preconditioner->compute(sys.A);
+      im.preconditionerAge = 0;
+      fresh = true;
+    } else {
+      im.preconditioner->useMatrix(sys.A);
+    }
+    auto [ok, iters] = solveOnce(pn);
+    if (!fresh && (!ok || iters > 2 * std::max(im.preconditionerIterations, 5))) { // stale: refresh, retry
+      im.preconditioner->compute(sys.A);
+      im.preconditionerAge = 0;
+      pn = guess;
+      const auto r = solveOnce(pn);
+      ok = r.first;
+      iters += r.second;
+      fresh = true;
+    }
+    im.preconditioner->releaseMatrix();
+    if (fresh) im.preconditionerIterations = iters;
+    ++im.preconditionerAge;
+    info.ppeIterations = iters;
+    info.ppeResidual = (Ac * pn - b).norm() / bNorm;
+    info.ppeConverged = ok || info.ppeResidual <= 10 * s_.ppeTolerance;
+  } else {
+    pn.setZero();
+  }
+  double meanP = 0;
+  Index nf = 0;
+  for (Index i = 0; i < n; ++i)
+    if (fluid[size_t(i)]) { meanP += pn[i]; ++nf; }
+  pn.array() -= meanP / double(std::max<Index>(nf, 1));
+  p = pn;
+  // the two pressures swap their storage: these long-lived vectors are not reallocated at every step
+  std::swap(im.lastPressure, im.pressureGuess);
+  im.lastDt = dt;
+  scatter(pn, im.order, im.pressureGuess);
+  st.split("ppeSolve");
+
+  // 6. projection and move (grad p is kept for the shifting's Taylor correction: p does not change in between)
+  std::array<Eigen::VectorXd, D> gp;
+  for (int d = 0; d < D; ++d) {
+    const Eigen::VectorXd& g = gp[size_t(d)] = grad.apply(d, p);
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+      if (fluid[size_t(i)]) us(i, d) -= dt / rho * g[i];
+  }
+  // u still holds u^n here (no copy needed): move with us = u^n+1, or with the divergence-free w for theta < 1
+  if (theta == 1.0) {
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+      if (fluid[size_t(i)]) X.position.row(i) += dt * us.row(i);
+  } else {
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+      if (fluid[size_t(i)]) X.position.row(i) += dt * ((1 - theta) * u.row(i) + theta * us.row(i));
+  }
+  u = us;
+  st.divergence = div;
+  st.pressureGradient = std::move(gp);
+}
+
+SPH_STEP_MODULE(PressureProjection, "projection", 500);
+
+} // namespace sph

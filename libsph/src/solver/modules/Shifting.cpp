@@ -1,0 +1,84 @@
+// Step modules of Fickian particle shifting (Lind et al. 2012; Skillen et al. 2013), in scenes with shifting on:
+//  "shifting" at 250: the concentration gradient while the neighbour list still holds the pair geometry,
+//      grad C_i = sum_j V_j [1 + R (w_ij / W(dx))^n] grad w_ij   (fluid rows);
+//  "shifting" at 600: the shift dr_i = -A h |u_i| dt grad C_i, limited to maxShift dx, and the Taylor correction of
+//      the moved particle's values, u_i += dr_i . grad u_i, p_i += dr_i . grad p_i.
+#include "sph/solver/StepModule.hpp"
+
+#include <cmath>
+
+namespace sph {
+
+template <int D> class ShiftingConcentration : public StepModule<D> {
+public:
+  static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
+    return scene.settings.shifting ? std::make_unique<ShiftingConcentration>() : nullptr;
+  }
+  std::string describe() const override { return "shifting(concentration gradient)"; }
+  void run(StepState<D>& st) override {
+    const auto& s = st.settings;
+    const auto& nl = st.neighbours;
+    const auto& fluid = st.solver.fluid;
+    const double Wdx = withKernel(s.kernel, [&](auto tag) { return KernelEval<decltype(tag), D>(nl.h).W(s.dx); });
+    auto& g = st.concentrationGradient;
+    g = Eigen::Matrix<double, D, Eigen::Dynamic>::Zero(D, nl.size());
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < nl.size(); ++i) {
+      if (!fluid[size_t(i)]) continue;
+      Vec<D> gC = Vec<D>::Zero();
+      for (Index q = nl.begin(i); q < nl.end(i); ++q) {
+        const double ratio = nl.w[q] / Wdx;
+        const double rn = s.shiftN == 4.0 ? (ratio * ratio) * (ratio * ratio) : std::pow(ratio, s.shiftN);
+        gC += st.cloud.volume[nl.neighbour[size_t(q)]] * (1.0 + s.shiftR * rn) * nl.gradW(q);
+      }
+      g.col(i) = gC;
+    }
+  }
+};
+
+template <int D> class ShiftingMove : public StepModule<D> {
+public:
+  explicit ShiftingMove(double A) : A_(A) {}
+  static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
+    return scene.settings.shifting ? std::make_unique<ShiftingMove>(scene.settings.shiftA) : nullptr;
+  }
+  std::string describe() const override { return "shifting(Fickian, A=" + std::to_string(A_) + ")"; }
+  void run(StepState<D>& st) override {
+    const auto& s = st.settings;
+    auto& X = st.cloud;
+    const Index n = st.n;
+    const auto& fluid = st.solver.fluid;
+    auto& u = X.vector("velocity");
+    auto& p = X.scalar("pressure");
+    auto& shift = X.vector("shift");
+    shift.setZero(n, D);
+    std::vector<Eigen::VectorXd> gu(size_t(D * D));
+    for (int a = 0; a < D; ++a)
+      for (int c = 0; c < D; ++c) gu[size_t(a * D + c)] = st.gradient.apply(c, u.col(a)); // d u_a / d x_c
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      if (!fluid[size_t(i)]) continue;
+      Vec<D> dr = -s.shiftA * st.h * u.row(i).norm() * st.dt * st.concentrationGradient.col(i);
+      const double lim = s.maxShift * s.dx, len = dr.norm();
+      if (len > lim) dr *= lim / len;
+      shift.row(i) = dr.transpose();
+    }
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      if (!fluid[size_t(i)]) continue;
+      const Vec<D> dr = shift.row(i).transpose();
+      for (int a = 0; a < D; ++a)
+        for (int c = 0; c < D; ++c) u(i, a) += dr[c] * gu[size_t(a * D + c)][i];
+      for (int c = 0; c < D; ++c) p[i] += dr[c] * st.pressureGradient[size_t(c)][i];
+      X.position.row(i) += dr.transpose();
+    }
+  }
+
+private:
+  double A_;
+};
+
+SPH_STEP_MODULE(ShiftingConcentration, "shifting", 250);
+SPH_STEP_MODULE(ShiftingMove, "shifting", 600);
+
+} // namespace sph

@@ -1,0 +1,27 @@
+// Step module "stencils": the PPE Laplacian, the viscous Laplacian (the same stencil when the models agree) and the
+// gradient of the chosen models, on this step's neighbour list.
+#include "sph/solver/StepModule.hpp"
+
+namespace sph {
+
+template <int D> class StencilBuild : public StepModule<D> {
+public:
+  explicit StencilBuild(const StepScene<D>& scene) : scene_(scene.settings.ppeLaplacian + ", " + scene.settings.gradient) {}
+  static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) { return std::make_unique<StencilBuild>(scene); }
+  std::string describe() const override { return "stencils(" + scene_ + ")"; }
+  void run(StepState<D>& st) override {
+    auto& sv = st.solver;
+    st.ppeLaplacian = sv.ppeLaplacian->build(st.cloud, st.neighbours);
+    if (!sv.sameLaplacian) st.ownViscousLaplacian = sv.viscousLaplacian->build(st.cloud, st.neighbours);
+    st.viscousLaplacian = sv.sameLaplacian ? &st.ppeLaplacian : &st.ownViscousLaplacian;
+    st.gradient = sv.gradient->build(st.cloud, st.neighbours);
+    st.info.illConditionedRows = st.ppeLaplacian.stats.illConditioned;
+  }
+
+private:
+  std::string scene_;
+};
+
+SPH_STEP_MODULE(StencilBuild, "stencils", 200);
+
+} // namespace sph

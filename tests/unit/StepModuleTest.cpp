@@ -1,0 +1,65 @@
+// Step modules (sph/solver/StepModule.hpp): the table's order, "model only what a scene needs" (a module the
+// scene does not need is not created), and one module run on a small cloud without a case directory.
+#include "sph/solver/StepModule.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+using namespace sph;
+
+namespace {
+std::vector<std::string> created(const IsphSettings<2>& s, bool walls) {
+  StepScene<2> scene{s, walls, {}, "ilu0", false};
+  std::vector<std::string> names;
+  for (const auto& e : stepModules<2>())
+    if (e.make(scene)) names.push_back(e.name);
+  return names;
+}
+} // namespace
+
+TEST(StepModule, TableIsInStepOrder) {
+  std::vector<std::string> names;
+  for (const auto& e : stepModules<2>()) names.push_back(e.name);
+  const std::vector<std::string> expected{"neighbours", "stencils", "shifting", "walls", "viscosity", "bodyForce",
+                                          "projection", "shifting", "domain"};
+  EXPECT_EQ(names, expected);
+  ASSERT_EQ(stepModules<3>().size(), stepModules<2>().size());
+}
+
+TEST(StepModule, AScenePaysOnlyForWhatItNeeds) {
+  IsphSettings<2> s;
+  s.shifting = false; // inviscid, no body force, no walls, no shifting
+  EXPECT_EQ(created(s, false), (std::vector<std::string>{"neighbours", "stencils", "projection", "domain"}));
+  s.viscosity = 0.1;
+  s.bodyForce = Vec<2>(0, -9.81);
+  s.shifting = true;
+  EXPECT_EQ(created(s, true), (std::vector<std::string>{"neighbours", "stencils", "shifting", "walls", "viscosity", "bodyForce",
+                                                        "projection", "shifting", "domain"}));
+}
+
+TEST(StepModule, BodyForceAddsToThePredictedVelocityOfFluidRows) {
+  IsphSettings<2> s;
+  s.bodyForce = Vec<2>(1.0, -2.0);
+  StepScene<2> scene{s, true, {}, "ilu0", false};
+  std::unique_ptr<StepModule<2>> module;
+  for (const auto& e : stepModules<2>())
+    if (e.name == "bodyForce") module = e.make(scene);
+  ASSERT_TRUE(module);
+  ParticleCloud<2> cloud(3);
+  cloud.vector("velocity").setConstant(0.5);
+  SolverState<2> solver;
+  solver.fluid = {1, 0, 1}; // particle 1 is a wall
+  Boundaries<2> boundaries;
+  StepInfo info;
+  StepState<2> st{s, solver, boundaries, cloud, info};
+  st.n = 3;
+  st.dt = 0.25;
+  module->run(st);
+  ASSERT_TRUE(st.predicted.has_value());
+  const auto& us = *st.predicted;
+  EXPECT_EQ(us.row(0), Eigen::RowVector2d(0.75, 0.0));
+  EXPECT_EQ(us.row(1), Eigen::RowVector2d(0.5, 0.5)); // walls: untouched
+  EXPECT_EQ(us.row(2), Eigen::RowVector2d(0.75, 0.0));
+  EXPECT_EQ(cloud.vector("velocity").row(0), Eigen::RowVector2d(0.5, 0.5)); // u itself is not changed
+}
