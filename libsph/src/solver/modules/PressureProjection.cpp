@@ -183,9 +183,8 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   // a zero-mean right-hand side is only nearly compatible. The system is closed with the zero-mean constraint
   // as a rank-one term: (A + s w^T) p = b, w = fluid volumes / total, s = the rows' signs times their scale.
   // Its solution satisfies A p = b - lambda s with lambda = w^T p: the incompatibility is spread uniformly over
-  // all equations, as a Lagrange multiplier would. (Tried and rejected: pinning one fluid particle or one wall
-  // tie puts the incompatibility into one equation and wrecked the flow there; a diagonal shift turned the wall
-  // ties into Robin conditions at fine resolution.) Fluid rows hold -Laplacian (positive diagonal, the sign
+  // all equations, as a Lagrange multiplier would (pinning one row would put all of it into that equation, and a
+  // diagonal shift would turn the wall ties into Robin conditions). Fluid rows hold -Laplacian (positive diagonal, the sign
   // algebraic multigrid needs); wall tie rows are scaled by the mean fluid diagonal so that all rows have the
   // same magnitude.
   const PpeSystem sys = assemblePpe(lapP, fluid, walls, ties, div, rho / (theta * dt),
@@ -204,14 +203,10 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   // The warm start is kept in the caller's order (like the checkpointed state), and taken into cell order here.
   if (im.pressureGuess.size() != n) im.pressureGuess = Eigen::VectorXd::Zero(n);
   Eigen::VectorXd guess = im.pressureGuess;
-  // linear extrapolation in time (ppe.warmStart: extrapolated): measured 6 % fewer iterations on the Re = 100
-  // cavity (12.3 -> 11.5 per step), but 40 % more products on the Re = 1000 cavity (restart segment t = 45-45.5,
-  // GMRES 1e-2: 16.0 against 11.4 at theta 1, 22.3 against 13.2 at theta 0.6), whose pressure is noisier from
-  // step to step
-  // The mean of the last two (ppe.warmStart: average): at theta < 1 the divergence left in u^n+1 is -(1 - theta) /
-  // theta that of u^n, so the pressure that removes it alternates from step to step, and the mean of two
-  // consecutive solutions is closer to the next one than either (Re = 1000 restart segment, theta 0.6: 14.6
-  // products per step against 16.0 from the previous pressure, and 15.2 from the one before it).
+  // ppe.warmStart: extrapolated, p + dt/dt_last (p - p_last), suits a pressure that changes smoothly in time;
+  // average, the mean of the last two, suits theta < 1, where the divergence left in u^n+1 is -(1 - theta) / theta
+  // that of u^n, so the pressure that removes it alternates from step to step and the mean of two consecutive
+  // solutions is closer to the next one than either (the iteration counts: docs/results/performance.md).
   using WarmStart = typename IsphSettings<D>::WarmStart;
   if (im.lastPressure.size() == n) {
     if (s_.ppeWarmStart == WarmStart::Extrapolated && im.lastDt > 0) // p(t+dt) ~ p + dt/dt_last (p - p_last)
