@@ -63,3 +63,42 @@ TEST(StepModule, BodyForceAddsToThePredictedVelocityOfFluidRows) {
   EXPECT_EQ(us.row(2), Eigen::RowVector2d(0.75, 0.0));
   EXPECT_EQ(cloud.vector("velocity").row(0), Eigen::RowVector2d(0.5, 0.5)); // u itself is not changed
 }
+
+TEST(StepModule, DomainPutsAParticleBackThroughTheCurvedWallItCrossed) {
+  // a container circle of radius 1 about the origin: a wall particle at r = 1.05 (boundary point (1, 0)) and a
+  // fluid particle that has crossed to r = 1.02, moving outwards; a second fluid particle well inside
+  IsphSettings<2> s;
+  s.dx = 0.1;
+  s.domain.lo = Vec<2>(-2, -2);
+  s.domain.hi = Vec<2>(2, 2);
+  StepScene<2> scene{s, true, {}, "ilu0", false};
+  std::unique_ptr<StepModule<2>> module;
+  for (const auto& e : stepModules<2>())
+    if (e.name == "domain") module = e.make(scene);
+  ASSERT_TRUE(module);
+  ParticleCloud<2> cloud(3);
+  cloud.setX(0, Vec<2>(1.05, 0.0));
+  cloud.setX(1, Vec<2>(1.02, 0.01));
+  cloud.setX(2, Vec<2>(0.95, 0.0));
+  cloud.volume.setConstant(0.01);
+  auto& b = cloud.vector("boundaryPoint");
+  b.row(0) = Eigen::RowVector2d(1.0, 0.0);
+  auto& u = cloud.vector("velocity");
+  u.row(1) = Eigen::RowVector2d(2.0, 0.5);
+  u.row(2) = Eigen::RowVector2d(1.0, 0.0);
+  SolverState<2> solver;
+  solver.fluid = {0, 1, 1};
+  solver.walls = {0};
+  Boundaries<2> boundaries;
+  StepInfo info;
+  StepState<2> st{s, solver, boundaries, cloud, info};
+  st.n = 3;
+  st.h = 0.12;
+  st.neighbours = buildNeighbourList<2>(cloud, s.domain, {s.kernel, st.h, s.backend, &solver.fluid, 0});
+  module->run(st);
+  EXPECT_EQ(info.wallReflections, 1);
+  EXPECT_NEAR((cloud.x(1) - Vec<2>(0.98, 0.01)).norm(), 0, 1e-14); // reflected through the tangent x = 1
+  EXPECT_NEAR(u(1, 0), 0.0, 1e-14);                                  // its normal velocity is the wall's (0)
+  EXPECT_NEAR(u(1, 1), 0.5, 1e-14);                                  // the tangential one is kept
+  EXPECT_EQ(cloud.x(2), Vec<2>(0.95, 0.0));                          // inside: untouched
+}

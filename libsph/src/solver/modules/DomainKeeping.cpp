@@ -1,7 +1,11 @@
-// Step module "domain", always: keep fluid particles in the domain box. Periodic directions wrap; a particle that
+// Step module "domain", always: keep fluid particles in the fluid. Periodic directions wrap; a particle that
 // crossed a wall face of the box (the mirror ties give no repulsion, so this can happen near the lid corners) is
-// reflected back inside, its normal velocity set to the wall's, and the event counted. Then the wall particles
-// take their boundary-condition values of the final velocity (for output and probes).
+// reflected back inside, its normal velocity set to the wall's, and the event counted. A particle that crossed
+// any other wall surface (a circle, a polygon, a file's walls) is found from its nearest wall neighbour w: it lies
+// beyond the surface when (x - b_w) . n_w > 0, n_w = (x_w - b_w) / |x_w - b_w| the outward normal of the fluid at
+// w's boundary point b_w; it is reflected through the tangent plane there, its normal velocity set to the wall
+// particle's, and counted too. Then the wall particles take their boundary-condition values of the final
+// velocity (for output and probes).
 #include "sph/solver/StepModule.hpp"
 
 namespace sph {
@@ -10,6 +14,39 @@ template <int D> class DomainKeeping : public StepModule<D> {
 public:
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>&) { return std::make_unique<DomainKeeping>(); }
   std::string describe() const override { return "domain"; }
+
+  // Fluid particles beyond the surface of their nearest wall neighbour, put back (see the file's comment).
+  static Index throughCurvedWalls(StepState<D>& st) {
+    auto& X = st.cloud;
+    const auto& fluid = st.solver.fluid;
+    const auto& nl = st.neighbours;
+    const auto& b = X.vector("boundaryPoint");
+    auto& u = X.vector("velocity");
+    Index count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : count)
+    for (Index i = 0; i < st.n; ++i) {
+      if (!fluid[size_t(i)]) continue;
+      Index nearest = -1;
+      double best = 1e300;
+      for (Index q = nl.begin(i); q < nl.end(i); ++q) {
+        const Index j = nl.neighbour[size_t(q)];
+        if (fluid[size_t(j)]) continue;
+        const double d2 = (X.x(j) - X.x(i)).squaredNorm();
+        if (d2 < best) best = d2, nearest = j;
+      }
+      if (nearest < 0) continue;
+      const Vec<D> bw = b.row(nearest).transpose(), offset = X.x(nearest) - bw;
+      if (!(offset.squaredNorm() > 0)) continue;
+      const Vec<D> n = offset.normalized();
+      const double beyond = (X.x(i) - bw).dot(n);
+      if (!(beyond > 0)) continue;
+      X.position.row(i) -= (2 * beyond) * n.transpose();
+      const double un = u.row(i).dot(n.transpose()), uw = u.row(nearest).dot(n.transpose());
+      u.row(i) -= (un - uw) * n.transpose();
+      ++count;
+    }
+    return count;
+  }
   void run(StepState<D>& st) override {
     const auto& s_ = st.settings;
     auto& X = st.cloud;
@@ -34,6 +71,7 @@ public:
       }
     }
   }
+  if (!st.solver.walls.empty()) reflections += throughCurvedWalls(st);
   info.wallReflections = reflections;
     st.extendToWalls(u);
   }
