@@ -49,6 +49,8 @@ template <int D> struct SolverState {
 
 // One step's working data, in cell order.
 template <int D> struct StepState {
+  StepState(const IsphSettings<D>& s, SolverState<D>& sv, const Boundaries<D>& b, ParticleCloud<D>& c, StepInfo& i)
+      : settings(s), solver(sv), boundaries(b), cloud(c), info(i) {}
   const IsphSettings<D>& settings;
   SolverState<D>& solver;
   const Boundaries<D>& boundaries;

@@ -8,12 +8,24 @@
 // velocity (for output and probes).
 #include "sph/solver/StepModule.hpp"
 
+#include <cmath>
+
 namespace sph {
 
 template <int D> class DomainKeeping : public StepModule<D> {
 public:
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>&) { return std::make_unique<DomainKeeping>(); }
   std::string describe() const override { return "domain"; }
+
+  // r with each periodic component taken to its nearest image.
+  static Vec<D> minimumImage(const Box<D>& box, Vec<D> r) {
+    for (int d = 0; d < D; ++d)
+      if (box.periodic[size_t(d)]) {
+        const double L = box.hi[d] - box.lo[d];
+        r[d] -= L * std::nearbyint(r[d] / L);
+      }
+    return r;
+  }
 
   // Fluid particles beyond the surface of their nearest wall neighbour, put back (see the file's comment).
   static Index throughCurvedWalls(StepState<D>& st) {
@@ -31,14 +43,16 @@ public:
       for (Index q = nl.begin(i); q < nl.end(i); ++q) {
         const Index j = nl.neighbour[size_t(q)];
         if (fluid[size_t(j)]) continue;
-        const double d2 = (X.x(j) - X.x(i)).squaredNorm();
+        const double d2 = minimumImage(st.settings.domain, Vec<D>(X.x(j) - X.x(i))).squaredNorm();
         if (d2 < best) best = d2, nearest = j;
       }
       if (nearest < 0) continue;
       const Vec<D> bw = b.row(nearest).transpose(), offset = X.x(nearest) - bw;
       if (!(offset.squaredNorm() > 0)) continue;
       const Vec<D> n = offset.normalized();
-      const double beyond = (X.x(i) - bw).dot(n);
+      // x_i - b_w through the wall particle, so that a pair across a periodic boundary is measured as its image
+      const Vec<D> fromSurface = minimumImage(st.settings.domain, Vec<D>(X.x(i) - X.x(nearest))) + offset;
+      const double beyond = fromSurface.dot(n);
       if (!(beyond > 0)) continue;
       X.position.row(i) -= (2 * beyond) * n.transpose();
       const double un = u.row(i).dot(n.transpose()), uw = u.row(nearest).dot(n.transpose());
@@ -53,26 +67,25 @@ public:
     const Index n = st.n;
     const auto& fluid = st.solver.fluid;
     auto& u = X.vector("velocity");
-    auto& info = st.info;
-  Index reflections = 0;
-  for (int d = 0; d < D; ++d) {
-    const double lo = s_.domain.lo[d], hi = s_.domain.hi[d], L = hi - lo;
+    Index reflections = 0;
+    for (int d = 0; d < D; ++d) {
+      const double lo = s_.domain.lo[d], hi = s_.domain.hi[d], L = hi - lo;
 #pragma omp parallel for schedule(static) reduction(+ : reflections)
-    for (Index i = 0; i < n; ++i) {
-      if (!fluid[size_t(i)]) continue;
-      double& x = X.position(i, d);
-      if (s_.domain.periodic[d]) {
-        if (x < lo) x += L;
-        else if (x >= hi) x -= L;
-      } else if (x < lo || x > hi) {
-        x = x < lo ? std::min(2 * lo - x, lo + 0.5 * s_.dx) : std::max(2 * hi - x, hi - 0.5 * s_.dx);
-        u(i, d) = 0.0;
-        ++reflections;
+      for (Index i = 0; i < n; ++i) {
+        if (!fluid[size_t(i)]) continue;
+        double& x = X.position(i, d);
+        if (s_.domain.periodic[d]) {
+          if (x < lo) x += L;
+          else if (x >= hi) x -= L;
+        } else if (x < lo || x > hi) {
+          x = x < lo ? std::min(2 * lo - x, lo + 0.5 * s_.dx) : std::max(2 * hi - x, hi - 0.5 * s_.dx);
+          u(i, d) = 0.0;
+          ++reflections;
+        }
       }
     }
-  }
-  if (!st.solver.walls.empty()) reflections += throughCurvedWalls(st);
-  info.wallReflections = reflections;
+    if (!st.solver.walls.empty()) reflections += throughCurvedWalls(st);
+    st.info.wallReflections = reflections;
     st.extendToWalls(u);
   }
 };
