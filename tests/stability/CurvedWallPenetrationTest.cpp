@@ -3,7 +3,7 @@
 // that moves it 1.2 dx per step. After every step every fluid particle must lie in the annulus. (Measured: the
 // projection deflects the flow around the cylinder and no particle crosses; the "domain" module would put one
 // back, which tests/unit/StepModuleTest.cpp checks on its own.)
-#include "sph/boundary/BoundaryConditionTable.hpp"
+#include "sph/app/IsphCase.hpp"
 #include "sph/case/Case.hpp"
 #include "sph/case/Geometry.hpp"
 #include "sph/solver/IsphSolver.hpp"
@@ -20,19 +20,10 @@ TEST(Stability, FluidThrownAtACurvedWallStaysOutOfIt) {
   ASSERT_TRUE(test::replaceOnce(dir / "constant/geometry.yaml", "spacing: 0.05", "spacing: 0.1"));
   const Case c = loadCase(dir.string());
   ParticleCloud<2> cloud = buildParticles<2>(c);
-  Boundaries<2> walls;
-  walls.modelOf.assign(size_t(cloud.size()), -1);
-  std::map<int, int> modelOf;
-  for (const auto& m : c.geometry.markers)
-    if (!m.isFluid()) {
-      modelOf[m.id] = int(walls.models.size());
-      walls.models.push_back(makeBoundaryCondition<2>(m.type, m.parameters));
-    }
+  Boundaries<2> walls = caseBoundaries<2>(c, cloud);
   auto& u = cloud.vector("velocity");
-  for (Index i = 0; i < cloud.size(); ++i) {
-    if (auto it = modelOf.find(cloud.marker[size_t(i)]); it != modelOf.end()) walls.modelOf[size_t(i)] = it->second;
-    else u.row(i) = Eigen::RowVector2d(3.0, 0.0);
-  }
+  for (Index i = 0; i < cloud.size(); ++i)
+    if (walls.modelOf[size_t(i)] < 0) u.row(i) = Eigen::RowVector2d(3.0, 0.0);
   IsphSettings<2> s;
   s.dx = c.spacing();
   s.hOverDx = c.schemes.hOverDx;

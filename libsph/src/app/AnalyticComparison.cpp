@@ -5,14 +5,19 @@
 
 namespace sph {
 
+template <int D> std::optional<UserError> comparisonFieldProblem(const AnalyticComparison& cmp, const ParticleCloud<D>& cloud) {
+  const bool vector = cmp.exact.isVector;
+  if (vector ? cloud.hasVector(cmp.field) : cloud.hasScalar(cmp.field)) return std::nullopt;
+  return UserError(cmp.whereField, "no " + std::string(vector ? "vector" : "scalar") + " field '" + cmp.field +
+                                       "' to compare with " + std::to_string(cmp.exact.components.size()) + " expression(s)",
+                   "fields of this case: velocity (vector), pressure (scalar)");
+}
+
 template <int D>
 LineDeviation compareWithExact(const AnalyticComparison& cmp, const ParticleCloud<D>& cloud, const std::vector<char>& isFluid,
                                double time, double scale) {
+  if (auto problem = comparisonFieldProblem<D>(cmp, cloud)) throw *problem;
   const bool vector = cmp.exact.isVector;
-  if (vector ? !cloud.hasVector(cmp.field) : !cloud.hasScalar(cmp.field))
-    throw UserError(cmp.whereField, "no " + std::string(vector ? "vector" : "scalar") + " field '" + cmp.field +
-                                        "' to compare (the expression has " + std::to_string(cmp.exact.components.size()) +
-                                        " components)");
   const Index n = cloud.size();
   const int components = vector ? D : 1;
   Eigen::MatrixXd computed(n, components), exact(n, components);
@@ -44,6 +49,8 @@ LineDeviation compareWithExact(const AnalyticComparison& cmp, const ParticleClou
   return d;
 }
 
+template std::optional<UserError> comparisonFieldProblem<2>(const AnalyticComparison&, const ParticleCloud<2>&);
+template std::optional<UserError> comparisonFieldProblem<3>(const AnalyticComparison&, const ParticleCloud<3>&);
 template LineDeviation compareWithExact<2>(const AnalyticComparison&, const ParticleCloud<2>&, const std::vector<char>&, double, double);
 template LineDeviation compareWithExact<3>(const AnalyticComparison&, const ParticleCloud<3>&, const std::vector<char>&, double, double);
 

@@ -144,18 +144,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     if (!old.empty()) log << "isph: removed " << old.size() << " checkpoints of an earlier run (use --restart to continue one)\n";
   }
 
-  // Boundary conditions: one model per wall marker, named by its type (sph/boundary/BoundaryConditionTable.hpp).
-  Boundaries<D> boundaries;
-  boundaries.modelOf.assign(size_t(cloud.size()), -1);
-  std::map<int, int> modelOfMarker;
-  for (const auto& m : c.geometry.markers) {
-    if (m.isFluid()) continue;
-    modelOfMarker[m.id] = int(boundaries.models.size());
-    boundaries.models.push_back(makeBoundaryCondition<D>(m.type, m.parameters));
-    boundaries.names.push_back(m.name + " (" + m.type + ")");
-  }
-  for (Index i = 0; i < cloud.size(); ++i)
-    if (auto it = modelOfMarker.find(cloud.marker[size_t(i)]); it != modelOfMarker.end()) boundaries.modelOf[size_t(i)] = it->second;
+  Boundaries<D> boundaries = caseBoundaries<D>(c, cloud);
   const Index nFluid = std::count(boundaries.modelOf.begin(), boundaries.modelOf.end(), -1);
 
   IsphSettings<D> s;
@@ -244,13 +233,8 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
                                   (f == "shift" ? std::string(" (particle shifting is off)") : std::string()),
                        "available: " + avail);
     }
-    for (const auto& cmp : c.sample.analytic) { // checked now, not after the run
-      const bool vector = cmp.exact.isVector;
-      if (vector ? !cloud.hasVector(cmp.field) : !cloud.hasScalar(cmp.field))
-        bad.emplace_back(cmp.whereField, "no " + std::string(vector ? "vector" : "scalar") + " field '" + cmp.field +
-                                             "' to compare with " + std::to_string(cmp.exact.components.size()) + " expression(s)",
-                         "fields of this case: velocity (vector), pressure (scalar)");
-    }
+    for (const auto& cmp : c.sample.analytic) // checked now, not after the run
+      if (auto problem = comparisonFieldProblem<D>(cmp, cloud)) bad.push_back(std::move(*problem));
     if (!bad.empty()) throw UserErrors(std::move(bad));
   }
   LineSampler<D> sampler(c, s.hOverDx * s.dx);
@@ -432,6 +416,23 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
         << "; continue with: sphRun -case " << c.dir << " --restart\n";
 }
 } // namespace
+
+template <int D> Boundaries<D> caseBoundaries(const Case& c, const ParticleCloud<D>& cloud) {
+  Boundaries<D> boundaries;
+  boundaries.modelOf.assign(size_t(cloud.size()), -1);
+  std::map<int, int> modelOfMarker;
+  for (const auto& m : c.geometry.markers) {
+    if (m.isFluid()) continue;
+    modelOfMarker[m.id] = int(boundaries.models.size());
+    boundaries.models.push_back(makeBoundaryCondition<D>(m.type, m.parameters));
+    boundaries.names.push_back(m.name + " (" + m.type + ")");
+  }
+  for (Index i = 0; i < cloud.size(); ++i)
+    if (auto it = modelOfMarker.find(cloud.marker[size_t(i)]); it != modelOfMarker.end()) boundaries.modelOf[size_t(i)] = it->second;
+  return boundaries;
+}
+template Boundaries<2> caseBoundaries<2>(const Case&, const ParticleCloud<2>&);
+template Boundaries<3> caseBoundaries<3>(const Case&, const ParticleCloud<3>&);
 
 void runIsphCase(const Case& c, const Registry& reg, const RunOptions& o) {
   if (c.dimension() == 2) run<2>(c, reg, o);

@@ -194,23 +194,30 @@ std::string polygonProblem(const std::vector<std::vector<double>>& v) {
   return "";
 }
 
+// The numbers of a value that is one number or a list of numbers; false if it is neither.
+bool numbersOf(const YAML::Node& v, std::vector<double>& values) {
+  values.clear();
+  double x = 0;
+  bool ok = true;
+  if (v.IsScalar()) {
+    ok = yaml::parseDouble(v, x);
+    values.push_back(x);
+  } else if (v.IsSequence()) {
+    for (const auto& e : v) {
+      ok = ok && yaml::parseDouble(e, x);
+      values.push_back(x);
+    }
+  } else {
+    ok = false;
+  }
+  return ok;
+}
+
 // A boundary-condition parameter: a number or a list of numbers, of the declared length when the dimension is known.
 Spec::Check boundaryParameterCheck(const BoundaryParameter& p, int dim) {
   return [p, dim](const YAML::Node& v, const ErrorLocation& where, Errors& errors) {
     std::vector<double> values;
-    double x = 0;
-    bool ok = true;
-    if (v.IsScalar()) {
-      ok = yaml::parseDouble(v, x);
-      values.push_back(x);
-    } else if (v.IsSequence()) {
-      for (const auto& e : v) {
-        ok = ok && yaml::parseDouble(e, x);
-        values.push_back(x);
-      }
-    } else {
-      ok = false;
-    }
+    const bool ok = numbersOf(v, values);
     const int n = dim ? parameterLength(p, dim) : -1;
     if (!ok) errors.emplace_back(where, "expected a number or a list of numbers, got " + yaml::describeNode(v));
     else if (n > 0 && int(values.size()) != n)
@@ -577,11 +584,7 @@ void extractGeometry(MapView m, const std::string& caseDir, int dim, GeometrySet
                                 valid.empty() ? std::string("it has none") : "valid: " + yaml::joinNames(valid));
           continue;
         }
-        std::vector<double> values;
-        double x = 0;
-        if (p->second.IsScalar() && yaml::parseDouble(p->second, x)) values.push_back(x);
-        else values = mv.nums(key);
-        mk.parameters[key] = values;
+        numbersOf(p->second, mk.parameters[key]); // (a malformed value was reported by the schema)
       }
     mk.id = -1;
     long long id;
@@ -671,15 +674,6 @@ void extractGeometry(MapView m, const std::string& caseDir, int dim, GeometrySet
       if (!r.has("vertices")) errors.emplace_back(reg.whereShape, "missing required key 'vertices'", "the polygon's corners [x, y] in order");
       else if (const std::string why = polygonProblem(reg.vertices); !why.empty())
         errors.emplace_back(reg.whereShape, "polygon '" + reg.name + "' has no inside: " + why, "give at least 3 corners of a simple polygon, in order");
-      if (wallRegion) {
-        if (reg.layers <= 0) errors.emplace_back(reg.whereLayers, "missing required key 'layers'", "a wall polygon needs its number of wall layers");
-        if (!reg.hasFluidSide)
-          errors.emplace_back(r.where("fluid"), "missing required key 'fluid'",
-                              "inside (the wall is a container around the fluid) or outside (an obstacle in it)");
-      } else {
-        refuse("layers", "a fluid polygon is filled");
-        refuse("fluid", "only a wall shape has a fluid side");
-      }
     } else if (shape) {
       for (const char* k : {"min", "max", "file"}) refuse(k, "a shape is given by centre and radius");
       if (reg.type != RegionType::Annulus) {
@@ -718,15 +712,6 @@ void extractGeometry(MapView m, const std::string& caseDir, int dim, GeometrySet
                                                      formatNumber(e[1]) + "]", "need zmin < zmax");
         else if (e.size() == 2) { reg.min = {e[0]}; reg.max = {e[1]}; }
       }
-      if (wallRegion && reg.type != RegionType::Annulus) {
-        if (reg.layers <= 0) errors.emplace_back(reg.whereLayers, "missing required key 'layers'", "a wall " + typeName + " needs its number of wall layers");
-        if (!reg.hasFluidSide)
-          errors.emplace_back(r.where("fluid"), "missing required key 'fluid'",
-                              "inside (the wall is a container around the fluid) or outside (an obstacle in it)");
-      } else if (!wallRegion) {
-        if (r.has("layers")) refuse("layers", "a fluid " + typeName + " is filled");
-        if (r.has("fluid")) refuse("fluid", "only a wall shape has a fluid side");
-      }
     } else if (reg.type == RegionType::Box) {
       for (const char* k : {"min", "max"})
         if (!r.has(k)) errors.emplace_back(r.where(k), std::string("missing required key '") + k + "'", "required for a box region");
@@ -748,6 +733,16 @@ void extractGeometry(MapView m, const std::string& caseDir, int dim, GeometrySet
         if (!fs::is_regular_file(reg.filePath))
           errors.emplace_back(reg.whereFile, "missing file " + reg.file, "path is relative to the case directory");
       }
+    }
+    // a wall shape lies on one side of its surface, `layers` thick; a fluid shape is filled
+    if (shape && wallRegion && reg.type != RegionType::Annulus) {
+      if (reg.layers <= 0) errors.emplace_back(reg.whereLayers, "missing required key 'layers'", "a wall " + typeName + " needs its number of wall layers");
+      if (!reg.hasFluidSide)
+        errors.emplace_back(r.where("fluid"), "missing required key 'fluid'",
+                            "inside (the wall is a container around the fluid) or outside (an obstacle in it)");
+    } else if (shape && !wallRegion) {
+      refuse("layers", "a fluid " + typeName + " is filled");
+      refuse("fluid", "only a wall shape has a fluid side");
     }
     g.regions.push_back(std::move(reg));
   }

@@ -300,6 +300,11 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
 
   for (size_t r = 0; r < g.regions.size(); ++r) {
     const Region& reg = g.regions[r];
+    // The domain is the fluid region; its non-periodic faces are walls, and wall particles (non-fluid markers)
+    // sit in layers outside it, so only fluid regions must lie inside.
+    bool fluidRegion = true;
+    for (const auto& m : g.markers)
+      if (m.name == reg.marker) fluidRegion = m.isFluid();
     ParticleCloud<D> part;
     std::vector<int> partLines;
     std::optional<Footprint<D>> footprint;
@@ -327,11 +332,6 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
         }
         n[k] = *cells;
       }
-      // The domain is the fluid region; its non-periodic faces are walls, and wall particles (non-fluid
-      // markers) sit in layers outside it, so only fluid regions must lie inside.
-      bool fluidRegion = true;
-      for (const auto& m : g.markers)
-        if (m.name == reg.marker) fluidRegion = m.isFluid();
       for (int k = 0; k < D && ok && fluidRegion; ++k) {
         if (lo[k] < domain.lo[k] - tol) {
           errors.emplace_back(reg.whereMin, "region '" + reg.name + "' extends outside the domain: min[" + std::to_string(k) +
@@ -380,10 +380,7 @@ template <int D> ParticleCloud<D> buildParticles(const Case& c, std::vector<User
       const size_t before = errors.size();
       part = shapeParticles<D>(reg, domain, dx, errors);
       if (errors.size() != before) continue;
-      bool fluidRegion = true;
-      for (const auto& m : g.markers)
-        if (m.name == reg.marker) fluidRegion = m.isFluid();
-      if (fluidRegion) { // the fluid lies inside the domain (its faces are walls unless periodic)
+      if (fluidRegion) {
         bool inside = true;
         for (Index i = 0; i < part.size() && inside; ++i)
           for (int k = 0; k < D; ++k)

@@ -26,13 +26,14 @@ template <int D, int N> Eigen::Matrix<double, N, 1> mlsBasis(const Vec<D>& r) {
 }
 
 // Weights of one point from its candidate sources (sorted by index), for the basis of size N; false if the
-// moment matrix is ill-conditioned (reciprocal condition <= 1e-8).
+// moment matrix is ill-conditioned (reciprocal condition <= 1e-8). basis: the caller's scratch (one per thread).
 template <int D, int N, class Ker>
 bool mlsWeights(const ParticleCloud<D>& cloud, const std::vector<char>& isSource, const std::vector<PairCandidate<D>>& cand,
-                const Ker& ker, double h, std::vector<std::pair<int, double>>& entries) {
+                const Ker& ker, double h, std::vector<std::pair<int, double>>& entries,
+                std::vector<Eigen::Matrix<double, N, 1>>& basis) {
   using P = Eigen::Matrix<double, N, 1>;
   Eigen::Matrix<double, N, N> M = Eigen::Matrix<double, N, N>::Zero();
-  std::vector<P> basis;
+  basis.clear();
   entries.clear();
   for (const auto& c : cand) {
     if (!isSource[size_t(c.j)]) continue;
@@ -72,6 +73,8 @@ PointInterpolation<D> buildPointInterpolation(const ParticleCloud<D>& cloud, con
 #pragma omp parallel
     {
       std::vector<PairCandidate<D>> cand;
+      std::vector<Eigen::Matrix<double, D + 1, 1>> linearBasis;
+      std::vector<Eigen::Matrix<double, quadratic, 1>> quadraticBasis;
 #pragma omp for schedule(static)
       for (size_t r = 0; r < points.size(); ++r) {
         Row& row = rows[r];
@@ -79,9 +82,9 @@ PointInterpolation<D> buildPointInterpolation(const ParticleCloud<D>& cloud, con
         search.queryPoint(points[r], cand);
         // by source index: the weights' bits do not depend on the order the search visits its cells in
         std::sort(cand.begin(), cand.end(), [](const auto& a, const auto& b) { return a.j < b.j; });
-        if (order == 2 && mlsWeights<D, quadratic>(cloud, isSource, cand, ker, h, row.entries)) continue;
+        if (order == 2 && mlsWeights<D, quadratic>(cloud, isSource, cand, ker, h, row.entries, quadraticBasis)) continue;
         row.linear = order == 2;
-        if (mlsWeights<D, D + 1>(cloud, isSource, cand, ker, h, row.entries)) continue;
+        if (mlsWeights<D, D + 1>(cloud, isSource, cand, ker, h, row.entries, linearBasis)) continue;
         if (row.entries.empty()) { // (mlsWeights leaves the sources and their V w in entries)
           row.empty = true;
           continue;

@@ -1,17 +1,13 @@
 // ISPH projection step (see sph/solver/IsphSolver.hpp for the method).
 #include "sph/solver/IsphSolver.hpp"
 #include "sph/solver/StepModule.hpp"
-#include "sph/core/InterleavedSum.hpp"
-#include "sph/operators/PointInterpolation.hpp"
-#include "sph/linalg/Bicgstab.hpp"
-#include "sph/linalg/Gmres.hpp"
 #include "sph/linalg/PressurePreconditioner.hpp"
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <numeric>
-#include <chrono>
 
 namespace sph {
 

@@ -6,10 +6,14 @@
 #pragma once
 #include "sph/app/LineSampler.hpp"
 
+#include <optional>
+
 namespace sph {
 
-// Throws UserError (at the comparison's `field` key) when the cloud has no such field, or its kind (scalar or
-// vector) differs from the expression's.
+// The located error when the cloud has no field of that name and kind (scalar or vector, as the expression is).
+template <int D> std::optional<UserError> comparisonFieldProblem(const AnalyticComparison& cmp, const ParticleCloud<D>& cloud);
+
+// Throws comparisonFieldProblem's error if there is one.
 template <int D>
 LineDeviation compareWithExact(const AnalyticComparison& cmp, const ParticleCloud<D>& cloud, const std::vector<char>& isFluid,
                                double time, double scale);

@@ -1,7 +1,7 @@
 // runIsphCase: the `isph` application (controlDict.application: isph).
 //
-// Builds the particles of the case, marks fluid and wall particles from the marker types (wall and lid
-// markers are fixed wall particles; a marker's `value` is its wall velocity), runs IsphSolver to endTime (or to
+// Builds the particles of the case, gives every wall marker the boundary-condition model its type names
+// (caseBoundaries; sph/boundary/BoundaryConditionTable.hpp), runs IsphSolver to endTime (or to
 // steady state), and writes: VTK/<case>.pvd + .vtp series (velocity, pressure, marker, shift),
 // postProcessing/sample/<t>/<line>.csv line probes, postProcessing/<line>_vs_reference.csv and
 // postProcessing/deviation.md when reference data is given, postProcessing/timings.csv (time per module) and
@@ -26,7 +26,10 @@
 #include "sph/case/Case.hpp"
 #include "sph/case/RunOptions.hpp"
 #include "sph/plugin/Registry.hpp"
+#include "sph/solver/IsphSolver.hpp"
 
 namespace sph {
 void runIsphCase(const Case& c, const Registry& registry, const RunOptions& options);
+// The wall particles of a built cloud and their models: one model per wall marker, named by the marker's type.
+template <int D> Boundaries<D> caseBoundaries(const Case& c, const ParticleCloud<D>& cloud);
 }
