@@ -235,7 +235,7 @@ void logModules(const Case& c, const PluginLoader& loader, const Registry& regis
           OperatorKind::Laplacian);
     model("gradient", c.schemes.gradient.value, OperatorKind::Gradient);
     model("interpolation", c.schemes.interpolation.value, OperatorKind::Interpolation);
-    log << "  shifting: " << (c.solver.shifting.enabled ? "on" : "off") << ", viscosity " << c.physics.viscosity
+    log << "  shifting: " << (c.solver.flag("shifting.enabled") ? "on" : "off") << ", viscosity " << c.physics.viscosity
         << ", sample lines " << c.sample.lines.size() << "\n";
   } else {
     for (size_t k = 0; k < c.schemes.operators.size(); ++k) {

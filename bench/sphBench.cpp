@@ -98,7 +98,7 @@ struct Options {
   std::vector<int> dims{2, 3}, threads{1, 2};
   int repeat = 3, isphSteps = 3, isphWarmup = 3;
   std::vector<std::string> preconditioners{"ilu0", "ilut", "amg"}; // isph: PPE preconditioners to compare
-  KrylovSolver ppeSolver = KrylovSolver::Auto;                      // isph: auto, bicgstab or gmres
+  std::string ppeSolver = "auto";                                   // isph: auto, bicgstab or gmres
   double ppeTolerance = 1e-8;                                       // isph: relative PPE residual
   double streamMiB = 0;
   fs::path out = "bench-results";
@@ -155,8 +155,10 @@ Options parseOptions(int argc, char** argv) {
       }
     }
     else if (k == "--ppe-solver") {
-      if (!parseKrylovSolver(v, o.ppeSolver))
+      KrylovSolver solver = KrylovSolver::Auto;
+      if (!parseKrylovSolver(v, solver))
         throw UserError("--ppe-solver: unknown solver '" + v + "'", "valid: " + yaml::joinNames(krylovSolverNames()));
+      o.ppeSolver = v;
     } else if (k == "--ppe-tolerance") {
       o.ppeTolerance = parseNumbers(k, v).at(0);
       if (!(o.ppeTolerance > 0 && o.ppeTolerance < 1)) throw UserError("--ppe-tolerance must be in (0, 1)");
@@ -525,21 +527,21 @@ template <int D> void benchIsph(const Options& o, const Registry& reg, double si
   IsphSettings<D> s;
   s.density = 1.0;
   s.viscosity = 0.01;
-  s.referenceVelocity = 1.0;
-  s.shifting = true;
+  s.parameters.set("referenceVelocity", 1.0);
+  s.parameters.set("shifting.enabled", true);
   s.dx = dx;
   s.hOverDx = 1.3;
   s.kernel = KernelType::WendlandC2;
   s.domain.lo = Vec<D>::Zero();
   s.domain.hi = Vec<D>::Ones();
   s.domain.periodic.fill(true);
-  s.ppeSolver = o.ppeSolver;
-  s.ppeTolerance = o.ppeTolerance;
+  s.parameters.set("ppe.solver", o.ppeSolver);
+  s.parameters.set("ppe.tolerance", o.ppeTolerance);
   // the variant names the solver when it is GMRES (explicitly or by auto) and the tolerance when it is not 1e-8
   const std::string toleranceTag = o.ppeTolerance != 1e-8 ? "/tol" + fmt(o.ppeTolerance, 2) : "";
   for (const auto& pc : o.preconditioners)
   for (int t : o.threads) {
-    s.ppePreconditioner = pc;
+    s.parameters.set("ppe.preconditioner", pc);
     omp_set_num_threads(t);
     PeakRss rss;
     auto cloud = makeCubeLattice<D>(0.0, m, dx);

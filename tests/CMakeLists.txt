@@ -18,8 +18,8 @@ function(sph_test name)
 endfunction()
 file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 sph_test(unitTests LABEL unit SOURCES ${unit_sources})
-# The VTK I/O tests read files back with VTK's own reader.
-target_link_libraries(unitTests PRIVATE ${VTK_LIBRARIES})
+# The VTK I/O tests read files back with VTK's own reader; ParametersTest parses YAML.
+target_link_libraries(unitTests PRIVATE ${VTK_LIBRARIES} yaml-cpp)
 
 # Integration tests: the real dlopen() plugin loader on the built plugins, plus a test-only plugin with a
 # wrong ABI version, kept out of the real plugin directory.

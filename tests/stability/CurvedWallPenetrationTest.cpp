@@ -30,8 +30,8 @@ TEST(Stability, FluidThrownAtACurvedWallStaysOutOfIt) {
   s.viscosity = c.physics.viscosity;
   s.gradient = c.schemes.gradient.value;
   s.domain = domainBox<2>(c);
-  s.ppeTolerance = 1e-6;
-  s.referenceVelocity = 3;
+  s.parameters.set("ppe.tolerance", 1e-6);
+  s.parameters.set("referenceVelocity", 3.0);
   s.dtFixed = 0.04; // 1.2 dx per step at speed 3: some particles jump through the wall within one step
   IsphSolver<2> solver(staticRegistry(), s, cloud, std::move(walls));
   Index crossings = 0;

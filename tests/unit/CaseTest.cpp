@@ -298,17 +298,17 @@ TEST(CaseTest, DescribeCaseFiles) {
 
 TEST(CaseTest, SolverAndSampleDefaults) {
   const Case c = loadCase(caseDir("base")); // has neither file
-  EXPECT_DOUBLE_EQ(c.solver.ppeTolerance, 1e-8);
-  EXPECT_EQ(c.solver.ppeMaxIterations, 2000);
-  EXPECT_TRUE(c.solver.shifting.enabled);
-  EXPECT_DOUBLE_EQ(c.solver.shifting.A, 2.0);
-  EXPECT_DOUBLE_EQ(c.solver.shifting.R, 0.2);
-  EXPECT_DOUBLE_EQ(c.solver.shifting.n, 4.0);
-  EXPECT_DOUBLE_EQ(c.solver.shifting.maxShift, 0.1);
-  EXPECT_DOUBLE_EQ(c.solver.viscousNumber, 0.125);
-  EXPECT_DOUBLE_EQ(c.solver.referenceVelocity, 0.0);
-  EXPECT_DOUBLE_EQ(c.solver.steadyStateTolerance, 0.0);
-  EXPECT_DOUBLE_EQ(c.solver.maxSpeedFactor, 100.0);
+  EXPECT_DOUBLE_EQ(c.solver.number("ppe.tolerance"), 1e-8);
+  EXPECT_EQ(c.solver.integer("ppe.maxIterations"), 2000);
+  EXPECT_TRUE(c.solver.flag("shifting.enabled"));
+  EXPECT_DOUBLE_EQ(c.solver.number("shifting.A"), 2.0);
+  EXPECT_DOUBLE_EQ(c.solver.number("shifting.R"), 0.2);
+  EXPECT_DOUBLE_EQ(c.solver.number("shifting.n"), 4.0);
+  EXPECT_DOUBLE_EQ(c.solver.number("shifting.maxShift"), 0.1);
+  EXPECT_DOUBLE_EQ(c.solver.number("viscousNumber"), 0.125);
+  EXPECT_DOUBLE_EQ(c.solver.number("referenceVelocity"), 0.0);
+  EXPECT_DOUBLE_EQ(c.solver.number("steadyStateTolerance"), 0.0);
+  EXPECT_DOUBLE_EQ(c.solver.number("maxSpeedFactor"), 100.0);
   EXPECT_TRUE(c.sample.lines.empty());
   EXPECT_EQ(c.schemes.viscousLaplacian.value, ""); // same as laplacian
   EXPECT_EQ(c.schemes.viscousLaplacian.where.key, "schemes.viscousLaplacian");
@@ -321,14 +321,14 @@ TEST(CaseTest, SolverAndSampleDefaults) {
 TEST(CaseTest, SolverAndSampleSettings) {
   const std::string dir = caseDir("isphSettings");
   const Case c = loadCase(dir);
-  EXPECT_DOUBLE_EQ(c.solver.ppeTolerance, 1e-10);
-  EXPECT_EQ(c.solver.ppeMaxIterations, 2000);
-  EXPECT_FALSE(c.solver.shifting.enabled);
-  EXPECT_DOUBLE_EQ(c.solver.shifting.A, 1.5);
-  EXPECT_DOUBLE_EQ(c.solver.shifting.maxShift, 0.1);
-  EXPECT_DOUBLE_EQ(c.solver.viscousNumber, 0.25);
-  EXPECT_DOUBLE_EQ(c.solver.referenceVelocity, 1.0);
-  EXPECT_DOUBLE_EQ(c.solver.maxSpeedFactor, 20.0);
+  EXPECT_DOUBLE_EQ(c.solver.number("ppe.tolerance"), 1e-10);
+  EXPECT_EQ(c.solver.integer("ppe.maxIterations"), 2000);
+  EXPECT_FALSE(c.solver.flag("shifting.enabled"));
+  EXPECT_DOUBLE_EQ(c.solver.number("shifting.A"), 1.5);
+  EXPECT_DOUBLE_EQ(c.solver.number("shifting.maxShift"), 0.1);
+  EXPECT_DOUBLE_EQ(c.solver.number("viscousNumber"), 0.25);
+  EXPECT_DOUBLE_EQ(c.solver.number("referenceVelocity"), 1.0);
+  EXPECT_DOUBLE_EQ(c.solver.number("maxSpeedFactor"), 20.0);
   EXPECT_EQ(c.schemes.viscousLaplacian.value, "NORMAL");
   EXPECT_EQ(c.schemes.viscousLaplacian.where.line, 8);
   EXPECT_EQ(c.schemes.viscousLaplacian.where.column, 19);
@@ -360,7 +360,7 @@ TEST(CaseTest, SolverUnknownKey) {
   const UserError e = expectOnlyError("solverUnknownKey", "system/solver.yaml", 3, 1, "solver.viscosNumber",
                                       "unknown key 'viscosNumber'");
   EXPECT_NE(e.message().find("did you mean 'viscousNumber'"), std::string::npos) << e.what();
-  EXPECT_NE(e.hint().find("valid: ppe, shifting, viscousNumber"), std::string::npos) << e.hint();
+  EXPECT_NE(e.hint().find("valid: viscousNumber, reorderParticles, referenceVelocity, wallInterpolation, ppe"), std::string::npos) << e.hint();
 }
 
 TEST(CaseTest, SolverShiftingOutOfRange) {

@@ -29,11 +29,11 @@ TEST(StepModule, TableIsInStepOrder) {
 
 TEST(StepModule, AScenePaysOnlyForWhatItNeeds) {
   IsphSettings<2> s;
-  s.shifting = false; // inviscid, no body force, no walls, no shifting
+  s.parameters.set("shifting.enabled", false); // inviscid, no body force, no walls, no shifting
   EXPECT_EQ(created(s, false), (std::vector<std::string>{"neighbours", "stencils", "projection", "domain"}));
   s.viscosity = 0.1;
   s.bodyForce = Vec<2>(0, -9.81);
-  s.shifting = true;
+  s.parameters.set("shifting.enabled", true);
   EXPECT_EQ(created(s, true), (std::vector<std::string>{"neighbours", "stencils", "shifting", "walls", "viscosity", "bodyForce",
                                                         "projection", "shifting", "domain"}));
 }

@@ -25,6 +25,13 @@ namespace fs = std::filesystem;
 
 namespace sph {
 
+// The run driver's own control: when a run stops as steady.
+SPH_PARAMETERS(kSolverSection,
+               ParameterGroup("", "run driver", 1000)
+                   .number("steadyStateTolerance", 0.0,
+                           "stop when the relative kinetic-energy change over one writeInterval is below this (0 = off)",
+                           ParameterRange().atLeast(0)));
+
 namespace {
 
 std::string hms(double s) {
@@ -160,26 +167,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   s.gradient = c.schemes.gradient.value;
   s.cfl = c.control.cfl;
   if (c.control.deltaT) s.dtFixed = *c.control.deltaT;
-  s.ppeTolerance = c.solver.ppeTolerance;
-  s.ppeMaxIterations = c.solver.ppeMaxIterations;
-  s.ppePreconditioner = c.solver.ppePreconditioner;
-  if (!parseKrylovSolver(c.solver.ppeSolver, s.ppeSolver)) // the schema allows only krylovSolverNames()
-    throw InternalError("unknown PPE solver '" + c.solver.ppeSolver + "'");
-  s.ppeRestart = c.solver.ppeRestart;
-  using WarmStart = typename IsphSettings<D>::WarmStart;
-  s.ppeWarmStart = c.solver.ppeWarmStart == "previous" ? WarmStart::Previous
-                   : c.solver.ppeWarmStart == "average" ? WarmStart::Average
-                                                        : WarmStart::Extrapolated;
-  s.reorderParticles = c.solver.reorderParticles;
-  s.wallInterpolationOrder = c.solver.wallInterpolationOrder;
-  s.shifting = c.solver.shifting.enabled;
-  s.shiftA = c.solver.shifting.A;
-  s.shiftR = c.solver.shifting.R;
-  s.shiftN = c.solver.shifting.n;
-  s.maxShift = c.solver.shifting.maxShift;
-  s.viscousNumber = c.solver.viscousNumber;
-  s.projectionTheta = c.solver.projectionTheta;
-  s.referenceVelocity = c.solver.referenceVelocity; // 0: the solver takes the largest wall speed
+  s.parameters = c.solver; // system/solver.yaml, as declared by the parts that read it
   s.domain = domainBox<D>(c);
 
   IsphSolver<D> solver(reg, s, cloud, std::move(boundaries));
@@ -217,7 +205,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
                                    : fs::path(c.dir).lexically_normal().filename().string();
   VtkSeriesWriter<D> vtk(c.path("VTK"), caseName);
   std::vector<std::string> fields = c.control.writeFields;
-  if (fields.empty()) fields = s.shifting ? std::vector<std::string>{"velocity", "pressure", "shift"}
+  if (fields.empty()) fields = s.parameters.flag("shifting.enabled") ? std::vector<std::string>{"velocity", "pressure", "shift"}
                                           : std::vector<std::string>{"velocity", "pressure"};
   {
     // Every requested output field must be one this case produces (e.g. "shift" only exists with shifting on).
@@ -294,7 +282,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   const auto [minNb, maxNb] = defaultNeighbourBounds<D>(
       withKernel(s.kernel, [&](auto tag) { return KernelEval<decltype(tag), D>(s.hOverDx * s.dx).radius(); }), s.dx);
   HealthLimits limits;
-  limits.maxSpeed = Uref > 0 ? c.solver.maxSpeedFactor * Uref : 0.0;
+  limits.maxSpeed = Uref > 0 ? c.solver.number("maxSpeedFactor") * Uref : 0.0;
   limits.minNeighbours = minNb;
   limits.maxNeighbours = maxNb;
   limits.spacing = s.dx;
@@ -303,6 +291,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   bool steady = false;
   std::string stopWhy;
   long stopWaited = 0;
+  const double steadyTolerance = c.solver.number("steadyStateTolerance");
   long lastPrint = solver.stepCount();
   auto lastPrintTime = std::chrono::steady_clock::now();
   while (solver.time() < tEnd - 1e-12 * std::max(1.0, std::abs(tEnd))) {
@@ -335,7 +324,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
       const double ke = info.kineticEnergy;
       st.lastRel = ke > 0 ? std::abs(ke - st.keAtLastWrite) / ke : 0.0;
       st.keAtLastWrite = ke;
-      if (c.solver.steadyStateTolerance > 0 && st.lastRel < c.solver.steadyStateTolerance && info.time > t0 + writeEvery) {
+      if (steadyTolerance > 0 && st.lastRel < steadyTolerance && info.time > t0 + writeEvery) {
         log << (tty ? "\n" : "") << "isph: steady state at t = " << info.time << " (relative kinetic-energy change "
             << st.lastRel << " over one write interval)\n";
         steady = true;

@@ -2,15 +2,14 @@
 // resolved-configuration writer and muparser field expressions.
 //
 // To add a key: add it to the file's schema function below (type, default, description), then read it in
-// the matching extract function. To add a file (as system/solver.yaml was): a schema function, an extract
-// function and one loadFile(...) call in loadCase.
-#include "sph/linalg/KrylovSolver.hpp"
-#include "sph/linalg/PressurePreconditioner.hpp"
+// the matching extract function. system/solver.yaml has no schema here: its keys are declared by the solver parts
+// that read them (sph/core/Parameters.hpp) and its schema is made from those declarations.
 #include "sph/case/Case.hpp"
 
 #include "sph/boundary/BoundaryConditionTable.hpp"
 
 #include "sph/case/Geometry.hpp"
+#include "sph/formats/ParameterSchema.hpp"
 #include "sph/formats/YamlSchema.hpp"
 
 #include <muParser.h>
@@ -294,53 +293,6 @@ Schema physicsSchema(int dim) {
   else s.optional("bodyForce", Spec::listOf(Spec::number()), "body force");
   s.optional("fields", Spec::dictOf(Spec::mapping(field)), YAML::Node(YAML::NodeType::Map),
              "initial / analytic fields: name -> {expression}");
-  return s;
-}
-
-Schema solverSchema() {
-  Schema ppe;
-  ppe.optional("tolerance", Spec::number().greaterThan(0), 1e-8, "relative residual of the pressure solve")
-      .optional("maxIterations", Spec::integer().greaterThan(0), 2000,
-                "iteration limit of the pressure solve (gmres counts products with the matrix)")
-      .optional("solver", Spec::oneOf(krylovSolverNames()), "auto",
-                "Krylov solver: bicgstab (least memory), gmres (restarted, flexible; fewer products with the "
-                "matrix at a loose tolerance, 16 bytes per unknown and inner iteration more), or auto: gmres with "
-                "the amg preconditioner (one V-cycle per iteration instead of two), bicgstab with the others")
-      .optional("restart", Spec::integer().greaterThan(0), 30, "gmres: inner iterations before a restart")
-      .optional("warmStart", Spec::oneOf({"extrapolated", "previous", "average"}), "extrapolated",
-                "initial guess: the last two pressures extrapolated linearly in time (6 % fewer iterations on the "
-                "Re = 100 cavity), the previous pressure, or the mean of the last two (fewest on the Re = 1000 "
-                "cavity, whose pressure alternates from step to step at projectionTheta < 1)")
-      .optional("preconditioner", Spec::oneOf(pressurePreconditionerNames()), "auto",
-                "ilu0 (zero-fill incomplete LU, the cheapest set-up), ilut (Eigen IncompleteLUT), amg (algebraic "
-                "multigrid on hypre BoomerAMG's hierarchy, libsph's threaded V-cycle: flat iteration counts at large N), twoLevel (ilu0 plus a coarse correction on aggregates "
-                "of ~25 rows, solved by sparse LU), or auto (ilu0 up to 20000 particles in 2D and 200000 in 3D, amg above)");
-  Schema shifting;
-  shifting.optional("enabled", Spec::boolean(), true, "Fickian particle shifting on/off")
-      .optional("A", Spec::number().greaterThan(0), 2.0, "diffusion coefficient D = A h |u| dt")
-      .optional("R", Spec::number().atLeast(0), 0.2, "tensile-instability term R (w/W(dx))^n")
-      .optional("n", Spec::number().greaterThan(0), 4.0, "exponent of the tensile-instability term")
-      .optional("maxShift", Spec::number().greaterThan(0), 0.1, "largest shift per step, in units of dx");
-  Schema s;
-  s.optional("ppe", Spec::mapping(ppe), YAML::Node(YAML::NodeType::Map), "pressure Poisson equation solver")
-      .optional("shifting", Spec::mapping(shifting), YAML::Node(YAML::NodeType::Map), "particle shifting")
-      .optional("viscousNumber", Spec::number().greaterThan(0).atMost(0.5), 0.125, "dt <= viscousNumber h^2 / nu")
-      .optional("projectionTheta", Spec::number().atLeast(0.5).atMost(1), 1.0,
-                "the PPE makes u^n + theta (u^n+1 - u^n) divergence-free and the particles move with that velocity; "
-                "1 is the classical projection (first order, damps the flow by ~ (dt/2) |grad p|^2), 0.5 conserves "
-                "energy but leaves divergence errors undamped")
-      .optional("wallInterpolation", Spec::oneOf({"linear", "quadratic"}), "linear",
-                "MLS fit of the fluid at the wall particles' mirror points: linear (exact for linear fields; its "
-                "O(h^2) smoothing bias where the velocity is curved acts as a wall slip) or quadratic (exact for "
-                "quadratic fields, O(h^3); falls back to linear where the mirror's neighbourhood cannot support it)")
-      .optional("reorderParticles", Spec::boolean(), true,
-                "work in cell order (memory locality, banded PPE); output stays in the original order")
-      .optional("referenceVelocity", Spec::number().atLeast(0), 0.0,
-                "velocity scale for dt before the flow develops (0: from the walls)")
-      .optional("steadyStateTolerance", Spec::number().atLeast(0), 0.0,
-                "stop when the relative kinetic-energy change over one writeInterval is below this (0 = off)")
-      .optional("maxSpeedFactor", Spec::number().greaterThan(1), 100.0,
-                "health guard: stop if max |u| exceeds this factor times the reference velocity");
   return s;
 }
 
@@ -776,29 +728,6 @@ void extractPhysics(MapView m, int dim, PhysicsSettings& p) {
   }
 }
 
-void extractSolver(MapView m, SolverSettings& s) {
-  const MapView ppe = m.sub("ppe");
-  s.ppeTolerance = ppe.num("tolerance", 1e-8);
-  s.ppeMaxIterations = int(ppe.integer("maxIterations", 2000));
-  s.ppePreconditioner = ppe.str("preconditioner", "auto");
-  s.ppeSolver = ppe.str("solver", "auto");
-  s.ppeRestart = int(ppe.integer("restart", 30));
-  s.ppeWarmStart = ppe.str("warmStart", "extrapolated");
-  const MapView sh = m.sub("shifting");
-  s.shifting.enabled = sh.flag("enabled", true);
-  s.shifting.A = sh.num("A", 2.0);
-  s.shifting.R = sh.num("R", 0.2);
-  s.shifting.n = sh.num("n", 4.0);
-  s.shifting.maxShift = sh.num("maxShift", 0.1);
-  s.viscousNumber = m.num("viscousNumber", 0.125);
-  s.projectionTheta = m.num("projectionTheta", 1.0);
-  s.reorderParticles = m.flag("reorderParticles", true);
-  s.wallInterpolationOrder = m.str("wallInterpolation", "linear") == "quadratic" ? 2 : 1;
-  s.referenceVelocity = m.num("referenceVelocity", 0.0);
-  s.steadyStateTolerance = m.num("steadyStateTolerance", 0.0);
-  s.maxSpeedFactor = m.num("maxSpeedFactor", 100.0);
-}
-
 void extractSample(MapView m, const std::string& caseDir, SampleSettings& s, Errors& errors) {
   s.interpolationOrder = m.str("interpolation", "linear") == "quadratic" ? 2 : 1;
   const YAML::Node analytic = m.get("analytic");
@@ -930,8 +859,8 @@ Case loadCase(const std::string& dir) {
   auto physics = loadFile(kPhysicsFile, "physics", physicsSchema(dim), false, nullptr);
   if (physics) extractPhysics({*physics, c.path(kPhysicsFile), "physics"}, dim, c.physics);
 
-  auto solver = loadFile(kSolverFile, "solver", solverSchema(), false, nullptr);
-  if (solver) extractSolver({*solver, c.path(kSolverFile), "solver"}, c.solver);
+  auto solver = loadFile(kSolverFile, kSolverSection, yaml::parameterSchema(kSolverSection), false, nullptr);
+  c.solver = solver ? yaml::readParameters(*solver, kSolverSection) : ParameterValues::defaults(kSolverSection);
 
   auto sample = loadFile(kSampleFile, "sample", sampleSchema(dim), false, nullptr);
   if (sample) extractSample({*sample, c.path(kSampleFile), "sample"}, dir, c.sample, errors);
@@ -957,7 +886,7 @@ std::string describeCaseFiles() {
                                                   {kSchemesFile, schemesSchema()},
                                                   {kGeometryFile, geometrySchema(0)},
                                                   {kPhysicsFile, physicsSchema(0)},
-                                                  {kSolverFile, solverSchema()},
+                                                  {kSolverFile, yaml::parameterSchema(kSolverSection)},
                                                   {kSampleFile, sampleSchema(0)}};
   for (const auto& [file, schema] : files) {
     const std::string f = file;

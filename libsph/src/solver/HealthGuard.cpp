@@ -1,5 +1,6 @@
 // Per-step health checks of an ISPH run (see sph/solver/HealthGuard.hpp).
 #include "sph/solver/HealthGuard.hpp"
+#include "sph/core/Parameters.hpp"
 
 #include <cmath>
 #include <functional>
@@ -7,6 +8,12 @@
 #include <sstream>
 
 namespace sph {
+
+SPH_PARAMETERS(kSolverSection,
+               ParameterGroup("", "health guard", 900)
+                   .number("maxSpeedFactor", 100.0,
+                           "health guard: stop if max |u| exceeds this factor times the reference velocity",
+                           ParameterRange().greaterThan(1)));
 
 template <int D> std::pair<int, int> defaultNeighbourBounds(double radius, double dx) {
   const double ball = D == 2 ? std::numbers::pi * radius * radius : 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;

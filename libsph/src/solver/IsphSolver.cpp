@@ -1,6 +1,7 @@
 // ISPH projection step (see sph/solver/IsphSolver.hpp for the method).
 #include "sph/solver/IsphSolver.hpp"
 #include "sph/solver/StepModule.hpp"
+#include "sph/linalg/KrylovSolver.hpp"
 #include "sph/linalg/PressurePreconditioner.hpp"
 
 #include <algorithm>
@@ -66,6 +67,15 @@ double since(clk::time_point& t) {
 }
 } // namespace
 
+// The solver's own controls: the time step and the particle order.
+SPH_PARAMETERS(kSolverSection,
+               ParameterGroup("", "time step and particle order", 0)
+                   .number("viscousNumber", 0.125, "dt <= viscousNumber h^2 / nu", ParameterRange().greaterThan(0).atMost(0.5))
+                   .flag("reorderParticles", true,
+                         "work in cell order (memory locality, banded PPE); output stays in the original order")
+                   .number("referenceVelocity", 0.0, "velocity scale for dt before the flow develops (0: from the walls)",
+                           ParameterRange().atLeast(0)));
+
 template <int D> struct IsphSolver<D>::Impl {
   SolverState<D> state;
   std::vector<std::pair<std::string, std::unique_ptr<StepModule<D>>>> modules; // (timing name, module), in step order
@@ -99,15 +109,20 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
       wallVelocity_[size_t(w.particle[k])] = w.velocity[k];
       wallSpeed = std::max(wallSpeed, w.velocity[k].norm());
     }
-  if (!(s_.referenceVelocity > 0)) s_.referenceVelocity = wallSpeed;
+  const ParameterValues& pv = s_.parameters;
+  viscousNumber_ = pv.number("viscousNumber");
+  reorderParticles_ = pv.flag("reorderParticles");
+  referenceVelocity_ = pv.number("referenceVelocity") > 0 ? pv.number("referenceVelocity") : wallSpeed;
   cloud_.vector("velocity");
   cloud_.scalar("pressure");
-  if (s_.shifting) cloud_.vector("shift");
+  if (pv.flag("shifting.enabled")) cloud_.vector("shift");
   impl_->state.pressureGuess = cloud_.scalar("pressure");
-  impl_->state.preconditioner = makePressurePreconditioner(s_.ppePreconditioner, cloud_.size(), D);
-  s_.ppeSolver = resolveKrylovSolver(s_.ppeSolver, impl_->state.preconditioner->name());
+  impl_->state.preconditioner = makePressurePreconditioner(pv.choice("ppe.preconditioner"), cloud_.size(), D);
+  KrylovSolver krylov = KrylovSolver::Auto;
+  SPH_CHECK(parseKrylovSolver(pv.choice("ppe.solver"), krylov), "ppe.solver " << pv.choice("ppe.solver"));
+  gmres_ = resolveKrylovSolver(krylov, impl_->state.preconditioner->name()) == KrylovSolver::Gmres;
   // the step's modules: every registered one the scene needs, in their order
-  StepScene<D> scene{s_, !impl_->state.walls.empty(), {}, impl_->state.preconditioner->name(), s_.ppeSolver == KrylovSolver::Gmres};
+  StepScene<D> scene{s_, !impl_->state.walls.empty(), {}, impl_->state.preconditioner->name(), gmres_};
   for (size_t j = 0; j < boundaries_.models.size(); ++j)
     scene.wallModels.push_back((j < boundaries_.names.size() ? boundaries_.names[j] : std::to_string(j)) + ": " +
                                std::to_string(impl_->state.wallPoints[j].size()));
@@ -120,7 +135,7 @@ template <int D> IsphSolver<D>::~IsphSolver() = default;
 
 template <int D> std::vector<std::string> IsphSolver<D>::activeModules() const {
   std::vector<std::string> m;
-  if (s_.reorderParticles) m.push_back("cellOrder");
+  if (reorderParticles_) m.push_back("cellOrder");
   for (const auto& [name, module] : impl_->modules) m.push_back(module->describe());
   return m;
 }
@@ -141,13 +156,13 @@ template <int D> StepInfo IsphSolver<D>::step() {
   const double h = s_.hOverDx * s_.dx;
 
   // time step
-  double umax = s_.referenceVelocity;
+  double umax = referenceVelocity_;
   const auto& velocity = X.vector("velocity");
 #pragma omp parallel for schedule(static) reduction(max : umax)
   for (Index i = 0; i < n; ++i)
     umax = std::max(umax, isFluid_[size_t(i)] ? velocity.row(i).norm() : wallVelocity_[size_t(i)].norm());
   double dt = umax > 0 ? s_.cfl * h / umax : s_.dtMax;
-  if (s_.viscosity > 0) dt = std::min(dt, s_.viscousNumber * h * h / s_.viscosity);
+  if (s_.viscosity > 0) dt = std::min(dt, viscousNumber_ * h * h / s_.viscosity);
   dt = std::min(dt, s_.dtMax);
   if (s_.dtFixed > 0) dt = s_.dtFixed;
   if (!(dt > 0) || !std::isfinite(dt)) throw UserError("time step is not positive and finite (dt = " + std::to_string(dt) + ")",
@@ -158,7 +173,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   // banded). The order is renewed with the preconditioner (which depends on the row order), so between two
   // renewals every step uses the same order, and the order depends on the positions only (restarts repeat it).
   auto& sv = impl_->state;
-  if (s_.reorderParticles && sv.preconditionerAge >= s_.ppePreconditionerInterval) useOrder(cellOrder<D>(X, h));
+  if (reorderParticles_ && sv.preconditionerAge >= s_.ppePreconditionerInterval) useOrder(cellOrder<D>(X, h));
   CellOrderScope<D> inCellOrder(X, sv.order, sv.inverseOrder);
 
   // 1-7: the modules, each timed under its name (sph/solver/StepModule.hpp)

@@ -18,6 +18,7 @@
 #pragma once
 #include "sph/boundary/BoundaryCondition.hpp"
 #include "sph/core/Error.hpp"
+#include "sph/core/Parameters.hpp"
 #include "sph/core/ParticleCloud.hpp"
 #include "sph/kernels/Kernels.hpp"
 #include "sph/neighbours/NeighbourList.hpp"
@@ -154,29 +155,8 @@ struct PhysicsSettings {
   std::vector<FieldExpression> fields;
 };
 
-// system/solver.yaml (optional; used by application: isph)
-struct ShiftingSettings {
-  bool enabled = true;
-  double A = 2.0;        // D = A h |u| dt
-  double R = 0.2, n = 4; // tensile-instability term R (w/W(dx))^n
-  double maxShift = 0.1; // largest shift per step, in units of dx
-};
-struct SolverSettings {
-  double ppeTolerance = 1e-8;
-  int ppeMaxIterations = 2000;
-  std::string ppePreconditioner = "auto";
-  std::string ppeSolver = "auto"; // auto, bicgstab or gmres
-  int ppeRestart = 30;                // gmres restart length
-  std::string ppeWarmStart = "extrapolated"; // extrapolated, previous or average
-  bool reorderParticles = true;
-  int wallInterpolationOrder = 1;      // MLS order at the wall mirror points: 1 (linear) or 2 (quadratic)
-  ShiftingSettings shifting;
-  double viscousNumber = 0.125;        // dt <= viscousNumber h^2 / nu
-  double projectionTheta = 1.0;        // the PPE makes u^n + theta (u^n+1 - u^n) divergence-free (IsphSolver.hpp)
-  double referenceVelocity = 0.0;      // velocity scale for dt before the flow develops (0: from walls)
-  double steadyStateTolerance = 0.0;   // stop when |KE - KE_prev| / KE over one writeInterval < this (0 = off)
-  double maxSpeedFactor = 100.0;       // health guard: stop if max |u| > factor * referenceVelocity
-};
+// system/solver.yaml (optional; used by application: isph): its keys are declared by the parts of the solver that
+// read them (SPH_PARAMETERS in their own files, section kSolverSection), and read back as ParameterValues.
 // system/sample.yaml (optional): line probes, OpenFOAM "sample" style, with optional reference data.
 struct SampleLine {
   std::string name;
@@ -209,7 +189,7 @@ struct Case {
   SchemeSettings schemes;
   GeometrySettings geometry;
   PhysicsSettings physics;
-  SolverSettings solver;
+  ParameterValues solver; // system/solver.yaml, e.g. solver.number("ppe.tolerance")
   SampleSettings sample;
   std::string resolvedConfig; // YAML text: {controlDict, schemes, geometry, physics, solver, sample}
 

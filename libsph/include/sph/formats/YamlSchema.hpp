@@ -15,6 +15,7 @@
 // located error.
 #pragma once
 #include "sph/core/Error.hpp"
+#include "sph/core/Names.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -54,9 +55,9 @@ bool parseDouble(const YAML::Node& n, double& out);
 // Short human description of a node's type/value for messages: "'abc'", "a list", "a mapping", "nothing".
 std::string describeNode(const YAML::Node& n);
 
-// Closest candidate by edit distance (empty if nothing is close enough) and "a, b, c" joining.
-std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates);
-std::string joinNames(const std::vector<std::string>& names);
+// Closest candidate by edit distance (empty if nothing is close enough) and "a, b, c" joining (sph/core/Names.hpp).
+using sph::closestMatch;
+using sph::joinNames;
 
 // A default value as a node: numbers in shortest round-trip form ("0.2", not "0.20000000000000001"),
 // lists in flow style ("[0, 0]").

@@ -32,6 +32,7 @@
 // Step modules that a case does not need (shifting off, no body force, no viscosity) are not run.
 #pragma once
 #include "sph/boundary/BoundaryCondition.hpp"
+#include "sph/core/Parameters.hpp"
 #include "sph/operators/Operator.hpp"
 #include "sph/plugin/Registry.hpp"
 #include "sph/linalg/KrylovSolver.hpp"
@@ -41,6 +42,10 @@
 
 namespace sph {
 
+// What a scene gives the solver from its case files: the physics, the kernel and models, the time-step limits.
+// The solver's own controls (system/solver.yaml) are declared by the modules that read them, each in its own
+// file (SPH_PARAMETERS, sph/core/Parameters.hpp), and arrive in `parameters`: "ppe.tolerance" (projection),
+// "shifting.A" (shifting), "viscousNumber" (the solver's time step), ...
 template <int D> struct IsphSettings {
   double density = 1.0, viscosity = 0.0;
   Vec<D> bodyForce = Vec<D>::Zero();
@@ -49,23 +54,10 @@ template <int D> struct IsphSettings {
   NeighbourBackend backend = NeighbourBackend::CellList;
   std::string ppeLaplacian = "FULL_INVERSE2", viscousLaplacian = "FULL_INVERSE2", gradient = "CORRECTED_GRADIENT";
   ParameterSet ppeParameters, viscousParameters;
-  double projectionTheta = 1.0; // step 5-6: theta of the projection
-  double cfl = 0.2, viscousNumber = 0.125, dtMax = 1e300, dtFixed = 0.0, referenceVelocity = 0.0;
-  double ppeTolerance = 1e-8;
-  int ppeMaxIterations = 2000;
-  std::string ppePreconditioner = "auto"; // auto, ilut or amg (sph/linalg/PressurePreconditioner.hpp)
-  // Krylov solver of the PPE (sph/linalg/KrylovSolver.hpp); the constructor resolves Auto, so it is Bicgstab or
-  // Gmres afterwards.
-  KrylovSolver ppeSolver = KrylovSolver::Auto;
-  int ppeRestart = 30;
-  // warm start of the PPE: p + dt/dt_last (p - p_last), p, or (p + p_last) / 2 (p, p_last: the last two solutions)
-  enum class WarmStart { Extrapolated, Previous, Average } ppeWarmStart = WarmStart::Extrapolated;
-  bool reorderParticles = true; // work in cell order (step 0); results are returned in the caller's order
-  int wallInterpolationOrder = 1; // step 2: MLS order of the mirror-point interpolation (1 linear, 2 quadratic)
+  double cfl = 0.2, dtMax = 1e300, dtFixed = 0.0;
   int ppePreconditionerInterval = 10; // steps between preconditioner refreshes (also when iterations double)
-  bool shifting = true;
-  double shiftA = 2.0, shiftR = 0.2, shiftN = 4.0, maxShift = 0.1;
   Box<D> domain; // periodic directions; a fluid particle that leaves the box through a face is put back
+  ParameterValues parameters = ParameterValues::defaults(kSolverSection);
 };
 
 // The wall particles of a scene and their models: modelOf[i] indexes `models` for a wall particle, -1 for a
@@ -134,8 +126,9 @@ public:
   // Velocity of every particle with walls holding their no-slip extension (for probes and output).
   const ParticleCloud<D>& cloud() const { return cloud_; }
   double smoothingLength() const { return s_.hOverDx * s_.dx; }
-  double referenceVelocity() const { return s_.referenceVelocity; }
-  bool usesGmres() const { return s_.ppeSolver == KrylovSolver::Gmres; } // after resolving Auto
+  // Velocity scale of the time step before the flow develops: referenceVelocity, or the largest wall speed.
+  double referenceVelocity() const { return referenceVelocity_; }
+  bool usesGmres() const { return gmres_; } // the PPE's Krylov solver (ppe.solver, auto resolved)
 
   // Restart (sph/formats/Checkpoint.hpp). Besides the cloud, one step hands the next: time, step count, the PPE
   // warm start with what it is extrapolated from, and the preconditioner schedule (age, iterations of its first solve). The preconditioner's
@@ -165,6 +158,8 @@ private:
   std::vector<Vec<D>> wallVelocity_; // per particle (caller's order): U(b) of a wall particle, for the time step
   double time_ = 0;
   long step_ = 0;
+  double viscousNumber_ = 0, referenceVelocity_ = 0;
+  bool reorderParticles_ = true, gmres_ = false;
 };
 
 } // namespace sph

@@ -7,6 +7,7 @@
 #include "sph/core/InterleavedSum.hpp"
 #include "sph/linalg/Bicgstab.hpp"
 #include "sph/linalg/Gmres.hpp"
+#include "sph/linalg/KrylovSolver.hpp"
 #include "sph/solver/StepModule.hpp"
 
 #include <algorithm>
@@ -141,17 +142,62 @@ void scatter(const Eigen::VectorXd& v, const std::vector<Index>& order, Eigen::V
 
 } // namespace
 
+// The pressure solve's controls (ppe) and the projection's theta.
+SPH_PARAMETERS(kSolverSection,
+               ParameterGroup("ppe", "pressure Poisson equation solver", 500)
+                   .number("tolerance", 1e-8, "relative residual of the pressure solve", ParameterRange().greaterThan(0))
+                   .integer("maxIterations", 2000,
+                            "iteration limit of the pressure solve (gmres counts products with the matrix)",
+                            ParameterRange().greaterThan(0))
+                   .choice("solver", "auto", krylovSolverNames(),
+                           "Krylov solver: bicgstab (least memory), gmres (restarted, flexible; fewer products with "
+                           "the matrix at a loose tolerance, 16 bytes per unknown and inner iteration more), or auto: "
+                           "gmres with the amg preconditioner (one V-cycle per iteration instead of two), bicgstab "
+                           "with the others")
+                   .integer("restart", 30, "gmres: inner iterations before a restart", ParameterRange().greaterThan(0))
+                   .choice("warmStart", "extrapolated", {"extrapolated", "previous", "average"},
+                           "initial guess: the last two pressures extrapolated linearly in time (suits a pressure "
+                           "that changes smoothly), the previous pressure, or the mean of the last two (suits "
+                           "projectionTheta < 1, where the pressure alternates from step to step)")
+                   .choice("preconditioner", "auto", pressurePreconditionerNames(),
+                           "ilu0 (zero-fill incomplete LU, the cheapest set-up), ilut (Eigen IncompleteLUT), amg "
+                           "(algebraic multigrid on hypre BoomerAMG's hierarchy, libsph's threaded V-cycle: flat "
+                           "iteration counts at large N), twoLevel (ilu0 plus a coarse correction on aggregates of "
+                           "~25 rows, solved by sparse LU), or auto (ilu0 up to 20000 particles in 2D and 200000 in "
+                           "3D, amg above)"));
+SPH_PARAMETERS(kSolverSection,
+               ParameterGroup("", "projection", 500)
+                   .number("projectionTheta", 1.0,
+                           "the PPE makes u^n + theta (u^n+1 - u^n) divergence-free and the particles move with that "
+                           "velocity; 1 is the classical projection (first order, damps the flow by ~ (dt/2) "
+                           "|grad p|^2), 0.5 conserves energy but leaves divergence errors undamped",
+                           ParameterRange().atLeast(0.5).atMost(1)));
+
 template <int D> class PressureProjection : public StepModule<D> {
 public:
-  explicit PressureProjection(const StepScene<D>& scene)
-      : text_(std::string("ppe(") + (scene.gmres ? "GMRES(" + std::to_string(scene.settings.ppeRestart) + ")" : std::string("BiCGSTAB")) +
-              "+" + scene.preconditioner + "), projection") {}
+  enum class WarmStart { Extrapolated, Previous, Average };
+  explicit PressureProjection(const StepScene<D>& scene) {
+    const ParameterValues& p = scene.settings.parameters;
+    tolerance_ = p.number("ppe.tolerance");
+    maxIterations_ = int(p.integer("ppe.maxIterations"));
+    restart_ = int(p.integer("ppe.restart"));
+    const std::string& w = p.choice("ppe.warmStart");
+    warmStart_ = w == "previous" ? WarmStart::Previous : w == "average" ? WarmStart::Average : WarmStart::Extrapolated;
+    theta_ = p.number("projectionTheta");
+    gmres_ = scene.gmres;
+    text_ = std::string("ppe(") + (gmres_ ? "GMRES(" + std::to_string(restart_) + ")" : std::string("BiCGSTAB")) + "+" +
+            scene.preconditioner + "), projection";
+  }
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) { return std::make_unique<PressureProjection>(scene); }
   std::string describe() const override { return text_; }
   void run(StepState<D>& st) override;
 
 private:
   std::string text_;
+  double tolerance_ = 0, theta_ = 1;
+  int maxIterations_ = 0, restart_ = 0;
+  WarmStart warmStart_ = WarmStart::Extrapolated;
+  bool gmres_ = false;
 };
 
 template <int D> void PressureProjection<D>::run(StepState<D>& st) {
@@ -172,9 +218,8 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   auto& us = st.predictedVelocity();
   st.neighbours.releasePairGeometry(); // the PPE phase does not hold r_ij, w and the grad-w factor
   st.extendToWalls(us);
-  const bool gmresSolver = s_.ppeSolver == KrylovSolver::Gmres;
   // theta projection (step 5-6): the PPE makes w = u^n + theta (u^n+1 - u^n) divergence-free
-  const double theta = s_.projectionTheta;
+  const double theta = theta_;
   const Eigen::VectorXd div = theta == 1.0 ? divergence(grad, us) : divergence(grad, u + theta * (us - u));
   st.split("projection"); // (the divergence)
 
@@ -207,11 +252,10 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   // average, the mean of the last two, suits theta < 1, where the divergence left in u^n+1 is -(1 - theta) / theta
   // that of u^n, so the pressure that removes it alternates from step to step and the mean of two consecutive
   // solutions is closer to the next one than either (the iteration counts: docs/results/performance.md).
-  using WarmStart = typename IsphSettings<D>::WarmStart;
   if (im.lastPressure.size() == n) {
-    if (s_.ppeWarmStart == WarmStart::Extrapolated && im.lastDt > 0) // p(t+dt) ~ p + dt/dt_last (p - p_last)
+    if (warmStart_ == WarmStart::Extrapolated && im.lastDt > 0) // p(t+dt) ~ p + dt/dt_last (p - p_last)
       guess += (dt / im.lastDt) * (im.pressureGuess - im.lastPressure);
-    else if (s_.ppeWarmStart == WarmStart::Average)
+    else if (warmStart_ == WarmStart::Average)
       guess = 0.5 * (im.pressureGuess + im.lastPressure);
   }
   guess = gather(guess, im.order);
@@ -223,8 +267,8 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
     info.ppeResidual = bNorm;
   } else if (bNorm > 0) {
     auto solveOnce = [&](Eigen::VectorXd& x) {
-      const BicgstabResult r = gmresSolver ? gmres(Ac, b, x, *im.preconditioner, s_.ppeMaxIterations, s_.ppeTolerance, s_.ppeRestart)
-                                           : bicgstab(Ac, b, x, *im.preconditioner, s_.ppeMaxIterations, s_.ppeTolerance);
+      const BicgstabResult r = gmres_ ? gmres(Ac, b, x, *im.preconditioner, maxIterations_, tolerance_, restart_)
+                                      : bicgstab(Ac, b, x, *im.preconditioner, maxIterations_, tolerance_);
       return std::make_pair(r.converged, r.iterations);
     };
     bool fresh = false;
@@ -251,7 +295,7 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
     ++im.preconditionerAge;
     info.ppeIterations = iters;
     info.ppeResidual = (Ac * pn - b).norm() / bNorm;
-    info.ppeConverged = ok || info.ppeResidual <= 10 * s_.ppeTolerance;
+    info.ppeConverged = ok || info.ppeResidual <= 10 * tolerance_;
   } else {
     pn.setZero();
   }

@@ -9,10 +9,21 @@
 
 namespace sph {
 
+SPH_PARAMETERS(kSolverSection,
+               ParameterGroup("shifting", "particle shifting", 600)
+                   .flag("enabled", true, "Fickian particle shifting on/off")
+                   .number("A", 2.0, "diffusion coefficient D = A h |u| dt", ParameterRange().greaterThan(0))
+                   .number("R", 0.2, "tensile-instability term R (w/W(dx))^n", ParameterRange().atLeast(0))
+                   .number("n", 4.0, "exponent of the tensile-instability term", ParameterRange().greaterThan(0))
+                   .number("maxShift", 0.1, "largest shift per step, in units of dx", ParameterRange().greaterThan(0)));
+
 template <int D> class ShiftingConcentration : public StepModule<D> {
 public:
+  ShiftingConcentration(double R, double n) : R_(R), n_(n) {}
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
-    return scene.settings.shifting ? std::make_unique<ShiftingConcentration>() : nullptr;
+    const ParameterValues& p = scene.settings.parameters;
+    return p.flag("shifting.enabled") ? std::make_unique<ShiftingConcentration>(p.number("shifting.R"), p.number("shifting.n"))
+                                      : nullptr;
   }
   std::string describe() const override { return "shifting(concentration gradient)"; }
   void run(StepState<D>& st) override {
@@ -28,19 +39,24 @@ public:
       Vec<D> gC = Vec<D>::Zero();
       for (Index q = nl.begin(i); q < nl.end(i); ++q) {
         const double ratio = nl.w[q] / Wdx;
-        const double rn = s.shiftN == 4.0 ? (ratio * ratio) * (ratio * ratio) : std::pow(ratio, s.shiftN);
-        gC += st.cloud.volume[nl.neighbour[size_t(q)]] * (1.0 + s.shiftR * rn) * nl.gradW(q);
+        const double rn = n_ == 4.0 ? (ratio * ratio) * (ratio * ratio) : std::pow(ratio, n_);
+        gC += st.cloud.volume[nl.neighbour[size_t(q)]] * (1.0 + R_ * rn) * nl.gradW(q);
       }
       g.col(i) = gC;
     }
   }
+
+private:
+  double R_, n_;
 };
 
 template <int D> class ShiftingMove : public StepModule<D> {
 public:
-  explicit ShiftingMove(double A) : A_(A) {}
+  ShiftingMove(double A, double maxShift) : A_(A), maxShift_(maxShift) {}
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
-    return scene.settings.shifting ? std::make_unique<ShiftingMove>(scene.settings.shiftA) : nullptr;
+    const ParameterValues& p = scene.settings.parameters;
+    return p.flag("shifting.enabled") ? std::make_unique<ShiftingMove>(p.number("shifting.A"), p.number("shifting.maxShift"))
+                                      : nullptr;
   }
   std::string describe() const override { return "shifting(Fickian, A=" + std::to_string(A_) + ")"; }
   void run(StepState<D>& st) override {
@@ -58,8 +74,8 @@ public:
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       if (!fluid[size_t(i)]) continue;
-      Vec<D> dr = -s.shiftA * st.h * u.row(i).norm() * st.dt * st.concentrationGradient.col(i);
-      const double lim = s.maxShift * s.dx, len = dr.norm();
+      Vec<D> dr = -A_ * st.h * u.row(i).norm() * st.dt * st.concentrationGradient.col(i);
+      const double lim = maxShift_ * s.dx, len = dr.norm();
       if (len > lim) dr *= lim / len;
       shift.row(i) = dr.transpose();
     }
@@ -75,7 +91,7 @@ public:
   }
 
 private:
-  double A_;
+  double A_, maxShift_;
 };
 
 SPH_STEP_MODULE(ShiftingConcentration, "shifting", 250);

@@ -6,20 +6,27 @@
 
 namespace sph {
 
+SPH_PARAMETERS(kSolverSection,
+               ParameterGroup("", "wall particles", 300)
+                   .choice("wallInterpolation", "linear", {"linear", "quadratic"},
+                           "MLS fit of the fluid at the wall particles' mirror points: linear (exact for linear "
+                           "fields; its O(h^2) smoothing bias where the velocity is curved acts as a wall slip) or "
+                           "quadratic (exact for quadratic fields, O(h^3); falls back to linear where the mirror's "
+                           "neighbourhood cannot support it)"));
+
 template <int D> class WallTies : public StepModule<D> {
 public:
-  explicit WallTies(std::string models) : models_(std::move(models)) {}
+  WallTies(std::string models, int order) : models_(std::move(models)), order_(order) {}
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
     if (!scene.walls) return nullptr;
     std::string m;
     for (const auto& name : scene.wallModels) m += (m.empty() ? "" : ", ") + name;
-    return std::make_unique<WallTies>(m);
+    return std::make_unique<WallTies>(m, scene.settings.parameters.choice("wallInterpolation") == "quadratic" ? 2 : 1);
   }
-  std::string describe() const override { return "walls(mirror ties in PPE; " + models_ + ")"; }
+  std::string describe() const override { return "walls(mirror ties in PPE" + std::string(order_ == 2 ? ", quadratic fit" : "") + "; " + models_ + ")"; }
   void run(StepState<D>& st) override {
     auto& sv = st.solver;
-    st.ties = buildPointInterpolation<D>(st.cloud, st.settings.domain, sv.fluid, sv.mirror, st.settings.kernel, st.h,
-                                         st.settings.wallInterpolationOrder);
+    st.ties = buildPointInterpolation<D>(st.cloud, st.settings.domain, sv.fluid, sv.mirror, st.settings.kernel, st.h, order_);
     st.extendToWalls = [&st, mirrorVelocity = std::vector<Vec<D>>(sv.walls.size()), modelIn = std::vector<Vec<D>>(),
                         modelOut = std::vector<Vec<D>>()](typename ParticleCloud<D>::VectorField& v) mutable {
       const auto& sv = st.solver;
@@ -45,6 +52,7 @@ public:
 
 private:
   std::string models_;
+  int order_;
 };
 
 SPH_STEP_MODULE(WallTies, "walls", 300);
