@@ -13,7 +13,7 @@
 // --check-output reads the newest checkpoint and every file listed in VTK/*.pvd back (after a crash or kill -9).
 // Exit codes: 0 success (also after a requested stop), 1 bad input or failed health check (every problem
 // printed as file:line:col: key: message), 2 internal error.
-#include "sph/boundary/BoundaryConditionTable.hpp"
+#include "sph/core/Selection.hpp"
 #include "sph/core/Version.hpp"
 #include "sph/case/Case.hpp"
 #include "sph/formats/Checkpoint.hpp"
@@ -285,14 +285,13 @@ int listPlugins(PluginLoader& loader, const Registry& registry) {
                 << (p.description.empty() ? "" : "  -- " + p.description) << "\n";
     std::cout << "  library: " << e->library << "\n";
   }
-  const auto& bcs = boundaryConditions();
-  std::cout << "\n" << bcs.size() << " boundary conditions (marker types in constant/geometry.yaml, built into libsph):\n";
-  for (const auto& e : bcs) {
-    std::cout << "\n" << e.info.name << "  [boundary condition]\n  " << e.info.description << "\n  parameters:"
-              << (e.info.parameters.empty() ? " (none)" : "") << "\n";
-    for (const auto& p : e.info.parameters) {
-      const std::string n = p.components > 0 ? std::to_string(p.components) + " numbers" : p.components == 0 ? "D numbers" : "1 number in 2D, 3 in 3D";
-      std::cout << "    " << p.name << " (" << n << ", default 0)  -- " << p.description << "\n";
+  // every other kind of selectable part, from its selection table (sph/core/Selection.hpp)
+  for (const SelectionKind& kind : selectionKinds()) {
+    const auto entries = kind.entries();
+    std::cout << "\n" << kind.kind << " (" << entries.size() << "):\n";
+    for (const auto& e : entries) {
+      std::cout << "  " << e.name << "  -- " << e.description << "\n";
+      for (const auto& p : e.parameters) std::cout << "      " << p.name << ": " << p.type << "  -- " << p.description << "\n";
     }
   }
   for (const auto& f : failures) std::cerr << f << "\n";

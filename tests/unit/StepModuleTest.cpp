@@ -21,7 +21,7 @@ std::vector<std::string> created(const IsphSettings<2>& s, bool walls) {
 TEST(StepModule, TableIsInStepOrder) {
   std::vector<std::string> names;
   for (const auto& e : stepModules<2>()) names.push_back(e.name);
-  const std::vector<std::string> expected{"neighbours", "stencils", "shifting", "walls", "viscosity", "bodyForce",
+  const std::vector<std::string> expected{"neighbours", "stencils", "shiftingGradient", "walls", "viscosity", "bodyForce",
                                           "projection", "shifting", "domain"};
   EXPECT_EQ(names, expected);
   ASSERT_EQ(stepModules<3>().size(), stepModules<2>().size());
@@ -34,7 +34,7 @@ TEST(StepModule, AScenePaysOnlyForWhatItNeeds) {
   s.viscosity = 0.1;
   s.bodyForce = Vec<2>(0, -9.81);
   s.parameters.set("shifting.enabled", true);
-  EXPECT_EQ(created(s, true), (std::vector<std::string>{"neighbours", "stencils", "shifting", "walls", "viscosity", "bodyForce",
+  EXPECT_EQ(created(s, true), (std::vector<std::string>{"neighbours", "stencils", "shiftingGradient", "walls", "viscosity", "bodyForce",
                                                         "projection", "shifting", "domain"}));
 }
 

@@ -32,12 +32,6 @@ std::string seconds(double s) {
   return o.str();
 }
 
-std::vector<std::string> names(const std::vector<const ModelEntry*>& entries) {
-  std::vector<std::string> n;
-  for (auto* e : entries) n.push_back(e->info.name);
-  return n;
-}
-
 ErrorLocation withKey(ErrorLocation w, const std::string& suffix) {
   w.key += suffix;
   return w;
@@ -153,13 +147,9 @@ void checkModelName(const Registry& registry, const Located<std::string>& name, 
     registry.find(name.value, kind);
   } catch (const UserError& e) {
     std::string msg = e.message();
-    if (registry.contains(name.value)) {
+    if (registry.contains(name.value))
       msg = "'" + name.value + "' is a " + toString(registry.find(name.value).info.kind) + " model, not a " +
             toString(kind);
-    } else {
-      const std::string near = yaml::closestMatch(name.value, names(registry.list(kind)));
-      if (!near.empty()) msg += ", did you mean '" + near + "'?";
-    }
     errors.emplace_back(name.where, msg, e.hint());
   }
 }

@@ -2,37 +2,44 @@
 // their own files (SPH_BOUNDARY_CONDITION); libsph is a shared library, so their static registrations run when it
 // is loaded.
 #include "sph/boundary/BoundaryConditionTable.hpp"
-#include "sph/core/Error.hpp"
+#include "sph/core/Selection.hpp"
 
-#include <algorithm>
 
 namespace sph {
 
 namespace {
-std::vector<BoundaryConditionEntry>& table() {
-  static std::vector<BoundaryConditionEntry> t;
+SelectionTable<BoundaryConditionEntry>& table() {
+  static SelectionTable<BoundaryConditionEntry> t("boundary condition", true);
   return t;
 }
+const bool listed = (table(), true); // in the catalogue from the start (sph/core/Selection.hpp)
 } // namespace
 
 void addBoundaryCondition(BoundaryConditionEntry entry) {
-  SPH_CHECK(!findBoundaryCondition(entry.info.name), "boundary condition '" << entry.info.name << "' registered twice");
-  auto& t = table();
-  t.push_back(std::move(entry));
-  std::sort(t.begin(), t.end(), [](const auto& a, const auto& b) { return a.info.name < b.info.name; });
+  Selectable s{entry.info.name, entry.info.description, {}};
+  for (const auto& p : entry.info.parameters)
+    s.parameters.push_back({p.name,
+                            (p.components > 0 ? std::to_string(p.components) + " numbers"
+                             : p.components == 0 ? std::string("D numbers")
+                                                 : std::string("1 number in 2D, 3 in 3D")) + ", default 0",
+                            p.description});
+  table().add(std::move(s), std::move(entry));
 }
 
-const std::vector<BoundaryConditionEntry>& boundaryConditions() { return table(); }
+std::vector<const BoundaryConditionEntry*> boundaryConditions() {
+  std::vector<const BoundaryConditionEntry*> v;
+  for (const auto& e : table().entries()) v.push_back(&e.payload);
+  return v;
+}
 
 const BoundaryConditionEntry* findBoundaryCondition(const std::string& name) {
-  for (const auto& e : table())
-    if (e.info.name == name) return &e;
-  return nullptr;
+  const auto* e = table().find(name);
+  return e ? &e->payload : nullptr;
 }
 
 std::vector<std::string> markerTypeNames() {
   std::vector<std::string> n{"fluid"};
-  for (const auto& e : table()) n.push_back(e.info.name);
+  for (const auto& name : table().names()) n.push_back(name);
   return n;
 }
 

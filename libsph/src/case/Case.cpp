@@ -26,10 +26,18 @@ namespace fs = std::filesystem;
 
 namespace sph {
 
-const std::vector<std::string>& applicationNames() {
-  static const std::vector<std::string> n{"operators", "isph"};
-  return n;
+const SelectionTable<Application>& applicationTable() {
+  static const SelectionTable<Application> t(
+      "application", {{{"operators", "evaluate operator models on a particle set (schemes.operators; OperatorPipeline.hpp)", {}},
+                       Application::Operators},
+                      {{"isph", "incompressible SPH by projection, from the step modules (IsphSolver.hpp, IsphCase.hpp)", {}},
+                       Application::Isph}});
+  return t;
 }
+namespace {
+const bool listed = (applicationTable(), true); // in the catalogue from the start (sph/core/Selection.hpp)
+} // namespace
+std::vector<std::string> applicationNames() { return applicationTable().names(); }
 const std::vector<std::string>& operatorKindNames() {
   static const std::vector<std::string> n{"interpolation", "gradient", "laplacian", "hessian"};
   return n;
@@ -263,13 +271,13 @@ Schema geometrySchema(int dim) {
       .optional("id", Spec::integer().atLeast(0), "marker id (default: auto, fluid = 0)");
   // Every parameter a model declares is a key (checked against the marker's own model in extractGeometry).
   std::set<std::string> declared;
-  for (const auto& e : boundaryConditions())
-    for (const auto& p : e.info.parameters) {
+  for (const auto* e : boundaryConditions())
+    for (const auto& p : e->info.parameters) {
       if (!declared.insert(p.name).second) continue;
       std::string models;
-      for (const auto& f : boundaryConditions())
-        for (const auto& q : f.info.parameters)
-          if (q.name == p.name) models += (models.empty() ? "" : ", ") + f.info.name;
+      for (const auto* f : boundaryConditions())
+        for (const auto& q : f->info.parameters)
+          if (q.name == p.name) models += (models.empty() ? "" : ", ") + f->info.name;
       const std::string length = p.components > 0 ? std::to_string(p.components) + " numbers"
                                  : p.components == 0 ? "D numbers" : "a number in 2D, 3 numbers in 3D";
       marker.optional(p.name, Spec::any().check(boundaryParameterCheck(p, dim)), models + ": " + p.description + " (" + length + ")");
@@ -411,7 +419,8 @@ struct MapView {
 // ---- extraction and cross-key checks ---------------------------------------------------------------------
 
 void extractControl(MapView m, ControlSettings& c, Errors& errors) {
-  c.application = enumIndex(applicationNames(), m.str("application", "operators"), Application::Operators);
+  const auto* application = applicationTable().find(m.str("application", "operators")); // (unknown: reported)
+  c.application = application ? application->payload : Application::Operators;
   c.dimension = int(m.integer("dimension", 0));
   c.startTime = m.num("startTime", 0.0);
   const auto end = m.optNum("endTime");

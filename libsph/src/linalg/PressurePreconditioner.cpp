@@ -1,22 +1,27 @@
 // Pressure preconditioner by name (see sph/linalg/PressurePreconditioner.hpp).
 #include "sph/linalg/PressurePreconditioner.hpp"
 
-#include "sph/core/Error.hpp"
 
 namespace sph {
 
-namespace {
-std::string joinedNames() {
-  std::string s;
-  for (const auto& n : pressurePreconditionerNames()) s += (s.empty() ? "" : ", ") + n;
-  return s;
+const SelectionTable<PreconditionerFactory>& pressurePreconditionerTable() {
+  static const SelectionTable<PreconditionerFactory> t(
+      "pressure preconditioner",
+      {{{"auto", "ilu0 up to 20000 particles in 2D and 200000 in 3D, amg above", {}}, nullptr},
+       {{"ilu0", "zero-fill incomplete LU (IluZeroPreconditioner.cpp), the cheapest set-up", {}}, makeIluZeroPreconditioner},
+       {{"ilut", "Eigen IncompleteLUT (IlutPreconditioner.cpp)", {}}, makeIlutPreconditioner},
+       {{"amg", "algebraic multigrid: hypre BoomerAMG's hierarchy, libsph's threaded V-cycle (BoomerAmgPreconditioner.cpp)", {}},
+        makeBoomerAmgPreconditioner},
+       {{"twoLevel", "ilu0 plus a coarse correction on aggregates of ~25 rows (TwoLevelPreconditioner.cpp)", {}},
+        makeTwoLevelPreconditioner}});
+  return t;
 }
+
+namespace {
+const bool listed = (pressurePreconditionerTable(), true); // in the catalogue from the start (sph/core/Selection.hpp)
 } // namespace
 
-const std::vector<std::string>& pressurePreconditionerNames() {
-  static const std::vector<std::string> names{"auto", "ilu0", "ilut", "amg", "twoLevel"};
-  return names;
-}
+std::vector<std::string> pressurePreconditionerNames() { return pressurePreconditionerTable().names(); }
 
 Index autoAmgAbove(int dimension) { return dimension >= 3 ? kAutoAmgAbove3D : kAutoAmgAbove; }
 
@@ -26,12 +31,7 @@ std::string resolvePressurePreconditioner(const std::string& name, Index unknown
 }
 
 std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::string& name, Index unknowns, int dimension) {
-  const std::string resolved = resolvePressurePreconditioner(name, unknowns, dimension);
-  if (resolved == "ilut") return makeIlutPreconditioner();
-  if (resolved == "ilu0") return makeIluZeroPreconditioner();
-  if (resolved == "amg") return makeBoomerAmgPreconditioner();
-  if (resolved == "twoLevel") return makeTwoLevelPreconditioner();
-  throw UserError("unknown pressure preconditioner '" + name + "'", "valid: " + joinedNames());
+  return pressurePreconditionerTable().get(resolvePressurePreconditioner(name, unknowns, dimension)).payload();
 }
 
 } // namespace sph

@@ -1,5 +1,6 @@
 // Registry implementation (see sph/plugin/Registry.hpp).
 #include "sph/plugin/Registry.hpp"
+#include "sph/core/Names.hpp"
 
 #include <algorithm>
 #include <sstream>
@@ -35,7 +36,11 @@ const ModelEntry& Registry::find(const std::string& name) const {
 const ModelEntry& Registry::find(const std::string& name, OperatorKind kind) const {
   for (const auto& e : entries_)
     if (e.info.name == name && e.info.kind == kind) return e;
-  throw UserError(std::string("unknown ") + toString(kind) + " '" + name + "'", "valid: " + validNames(kind));
+  std::vector<std::string> names;
+  for (auto* e : list(kind)) names.push_back(e->info.name);
+  const std::string near = closestMatch(name, names);
+  throw UserError(std::string("unknown ") + toString(kind) + " '" + name + "'" + (near.empty() ? "" : ", did you mean '" + near + "'?"),
+                  "valid: " + validNames(kind));
 }
 
 std::vector<const ModelEntry*> Registry::list() const {

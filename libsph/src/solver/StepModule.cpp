@@ -7,20 +7,27 @@
 namespace sph {
 
 namespace {
-template <int D> std::vector<StepModuleEntry<D>>& table() {
-  static std::vector<StepModuleEntry<D>> t;
+SelectionTable<StepModuleFactories>& table() {
+  static SelectionTable<StepModuleFactories> t("step module");
   return t;
 }
+const bool listed = (table(), true); // in the catalogue from the start (sph/core/Selection.hpp)
 } // namespace
 
-template <int D> const std::vector<StepModuleEntry<D>>& stepModules() { return table<D>(); }
+void addStepModule(Selectable info, StepModuleFactories factories) {
+  for (const auto& e : table().entries())
+    SPH_CHECK(e.payload.position != factories.position, "two step modules at position " << factories.position);
+  table().add(std::move(info), std::move(factories));
+}
 
-template <int D> void addStepModule(StepModuleEntry<D> entry) {
-  auto& t = table<D>();
-  SPH_CHECK(std::none_of(t.begin(), t.end(), [&](const auto& e) { return e.position == entry.position; }),
-            "two step modules at position " << entry.position);
-  t.push_back(std::move(entry));
-  std::stable_sort(t.begin(), t.end(), [](const auto& a, const auto& b) { return a.position < b.position; });
+template <int D> std::vector<StepModuleEntry<D>> stepModules() {
+  std::vector<StepModuleEntry<D>> v;
+  for (const auto& e : table().entries()) {
+    if constexpr (D == 2) v.push_back({e.info.name, e.payload.position, e.payload.make2});
+    else v.push_back({e.info.name, e.payload.position, e.payload.make3});
+  }
+  std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.position < b.position; });
+  return v;
 }
 
 template <int D> void StepState<D>::split(const std::string& name) {
@@ -29,10 +36,8 @@ template <int D> void StepState<D>::split(const std::string& name) {
   mark = now;
 }
 
-template const std::vector<StepModuleEntry<2>>& stepModules<2>();
-template const std::vector<StepModuleEntry<3>>& stepModules<3>();
-template void addStepModule<2>(StepModuleEntry<2>);
-template void addStepModule<3>(StepModuleEntry<3>);
+template std::vector<StepModuleEntry<2>> stepModules<2>();
+template std::vector<StepModuleEntry<3>> stepModules<3>();
 template struct StepState<2>;
 template struct StepState<3>;
 

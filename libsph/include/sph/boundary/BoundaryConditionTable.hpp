@@ -33,10 +33,11 @@ template <template <int> class Model> BoundaryConditionEntry boundaryConditionEn
   return e;
 }
 
-// Adds a model (at static initialisation, through SPH_BOUNDARY_CONDITION); a duplicate name is an internal error.
+// Adds a model to the table (a SelectionTable, sph/core/Selection.hpp) at static initialisation, through
+// SPH_BOUNDARY_CONDITION, in libsph or in a plugin library when it is loaded; a duplicate name is an internal error.
 void addBoundaryCondition(BoundaryConditionEntry entry);
 // All models, sorted by name.
-const std::vector<BoundaryConditionEntry>& boundaryConditions();
+std::vector<const BoundaryConditionEntry*> boundaryConditions();
 // The entry of `name`, or nullptr.
 const BoundaryConditionEntry* findBoundaryCondition(const std::string& name);
 // Marker types: "fluid" followed by every model name.

@@ -19,6 +19,7 @@
 #include "sph/boundary/BoundaryCondition.hpp"
 #include "sph/core/Error.hpp"
 #include "sph/core/Parameters.hpp"
+#include "sph/core/Selection.hpp"
 #include "sph/core/ParticleCloud.hpp"
 #include "sph/kernels/Kernels.hpp"
 #include "sph/neighbours/NeighbourList.hpp"
@@ -39,7 +40,8 @@ template <class T> struct Located {
 };
 
 enum class Application { Operators, Isph };
-const std::vector<std::string>& applicationNames(); // "operators", "isph"
+const SelectionTable<Application>& applicationTable(); // by name: "operators", "isph"
+std::vector<std::string> applicationNames();
 
 // system/controlDict.yaml
 struct ControlSettings {

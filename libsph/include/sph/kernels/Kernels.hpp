@@ -9,6 +9,7 @@
 // runtime choice (from a case file) is turned into a type once, with withKernel().
 #pragma once
 #include "sph/core/Error.hpp"
+#include "sph/core/Selection.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -96,18 +97,11 @@ template <class K, int D> struct KernelEval {
   double dWdr(double r) const { return norm * inv_h * K::df(r * inv_h); }
 };
 
-inline const std::vector<std::string>& kernelNames() {
-  static const std::vector<std::string> n{"cubicSpline", "quinticSpline", "wendlandC2", "wendlandC4"};
-  return n;
-}
-inline bool parseKernel(const std::string& s, KernelType& out) {
-  if (s == "cubicSpline") out = KernelType::CubicSpline;
-  else if (s == "quinticSpline") out = KernelType::QuinticSpline;
-  else if (s == "wendlandC2") out = KernelType::WendlandC2;
-  else if (s == "wendlandC4") out = KernelType::WendlandC4;
-  else return false;
-  return true;
-}
+// The kernels by name (src/kernels/KernelTable.cpp), in the order of KernelType.
+const SelectionTable<KernelType>& kernelTable();
+std::vector<std::string> kernelNames();
+bool parseKernel(const std::string& s, KernelType& out); // false for an unknown name
+std::string kernelName(KernelType t);
 inline double kernelSupport(KernelType t) { return t == KernelType::QuinticSpline ? 3.0 : 2.0; }
 
 // Call f(KernelTag{}) with the kernel type chosen at run time; the callee is a template on the kernel.

@@ -9,6 +9,8 @@
 //             and its few iterations keep the basis small. With ilu0, whose iterations are cheap and many,
 //             BiCGSTAB needs no basis.
 #pragma once
+#include "sph/core/Selection.hpp"
+
 #include <string>
 #include <vector>
 
@@ -16,17 +18,10 @@ namespace sph {
 
 enum class KrylovSolver { Auto, Bicgstab, Gmres };
 
-inline const std::vector<std::string>& krylovSolverNames() {
-  static const std::vector<std::string> n{"auto", "bicgstab", "gmres"};
-  return n;
-}
-inline bool parseKrylovSolver(const std::string& s, KrylovSolver& k) {
-  if (s == "auto") k = KrylovSolver::Auto;
-  else if (s == "bicgstab") k = KrylovSolver::Bicgstab;
-  else if (s == "gmres") k = KrylovSolver::Gmres;
-  else return false;
-  return true;
-}
+// The solvers by name (src/linalg/KrylovSolverTable.cpp).
+const SelectionTable<KrylovSolver>& krylovSolverTable();
+std::vector<std::string> krylovSolverNames();
+bool parseKrylovSolver(const std::string& s, KrylovSolver& k); // false for an unknown name
 // Auto resolved for the preconditioner actually made (its name(): "ilu0", "amg", ...); other choices are kept.
 inline KrylovSolver resolveKrylovSolver(KrylovSolver k, const std::string& preconditioner) {
   if (k != KrylovSolver::Auto) return k;

@@ -41,6 +41,7 @@
 // Both expect the PPE rows with positive diagonals (IsphSolver assembles -Laplacian in the fluid rows), which
 // is the sign convention algebraic multigrid needs (an M-matrix-like operator); ILUT is invariant to row signs.
 #pragma once
+#include "sph/core/Selection.hpp"
 #include "sph/core/Types.hpp"
 
 #include <Eigen/Sparse>
@@ -70,8 +71,10 @@ public:
   Eigen::ComputationInfo info() const { return Eigen::Success; }
 };
 
-// Names accepted by makePressurePreconditioner, for the schema's "valid: ..." list.
-const std::vector<std::string>& pressurePreconditionerNames();
+// The preconditioners by name (src/linalg/PressurePreconditioner.cpp); "auto" has no factory of its own.
+using PreconditionerFactory = std::unique_ptr<PressurePreconditioner> (*)();
+const SelectionTable<PreconditionerFactory>& pressurePreconditionerTable();
+std::vector<std::string> pressurePreconditionerNames();
 // auto: ilu0 up to these sizes, amg above (2D; 3D, where ilu0's iterations grow more slowly with N).
 inline constexpr Index kAutoAmgAbove = 20000, kAutoAmgAbove3D = 200000;
 Index autoAmgAbove(int dimension);

@@ -16,16 +16,10 @@ namespace sph {
 
 enum class NeighbourBackend { CellList, KdTree };
 
-inline const std::vector<std::string>& neighbourBackendNames() {
-  static const std::vector<std::string> n{"cellList", "kdTree"};
-  return n;
-}
-inline bool parseNeighbourBackend(const std::string& s, NeighbourBackend& b) {
-  if (s == "cellList") b = NeighbourBackend::CellList;
-  else if (s == "kdTree") b = NeighbourBackend::KdTree;
-  else return false;
-  return true;
-}
+// The backends by name (src/neighbours/NeighbourBackendTable.cpp), in the order of NeighbourBackend.
+const SelectionTable<NeighbourBackend>& neighbourBackendTable();
+std::vector<std::string> neighbourBackendNames();
+bool parseNeighbourBackend(const std::string& s, NeighbourBackend& b); // false for an unknown name
 
 struct NeighbourSettings {
   KernelType kernel = KernelType::WendlandC2;

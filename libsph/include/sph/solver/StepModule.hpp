@@ -6,8 +6,9 @@
 // columns (log, postProcessing/timings.csv, sphBench) and IsphSolver::activeModules() all come from this list.
 //
 // A module is one file in libsph/src/solver/modules/ with one registration line,
-//     SPH_STEP_MODULE(ViscousTerm, "viscosity", 400);
-// the number is its place in the step (smaller runs first). It reads and writes the step's state (StepState):
+//     SPH_STEP_MODULE(ViscousTerm, "viscosity", 400, "the predictor's viscous term nu lap u");
+// the number is its place in the step (smaller runs first). The settings it reads it declares in the same file
+// (SPH_PARAMETERS, sph/core/Parameters.hpp) and reads from StepScene::settings.parameters when it is made. It reads and writes the step's state (StepState):
 // the cloud, the neighbour list, the stencils, the predicted velocity, ...; what lives from step to step (the
 // particle order, the wall set-up, the pressure solve's warm start and preconditioner) is in SolverState.
 #pragma once
@@ -96,26 +97,38 @@ template <int D> struct StepScene {
   bool gmres = false;         // the PPE solver is GMRES (else BiCGSTAB)
 };
 
-template <int D> struct StepModuleEntry {
-  std::string name; // timing column
+template <int D> using StepModuleFactory = std::function<std::unique_ptr<StepModule<D>>(const StepScene<D>&)>;
+
+// One registered module: its place in the step and its factories (nullptr: the scene does not need it).
+struct StepModuleFactories {
   int position = 0;
-  std::function<std::unique_ptr<StepModule<D>>(const StepScene<D>&)> make; // nullptr: the scene does not need it
+  StepModuleFactory<2> make2;
+  StepModuleFactory<3> make3;
 };
 
-// Registered modules, by position.
-template <int D> const std::vector<StepModuleEntry<D>>& stepModules();
-template <int D> void addStepModule(StepModuleEntry<D> entry);
+// The table (a SelectionTable, sph/core/Selection.hpp: name, description; `sphRun --list-plugins` lists it).
+void addStepModule(Selectable info, StepModuleFactories factories);
 
-// Model<D>::create(scene) returns the module or nullptr.
-template <template <int> class Module> bool registerStepModule(const std::string& name, int position) {
-  addStepModule<2>({name, position, [](const StepScene<2>& s) { return Module<2>::create(s); }});
-  addStepModule<3>({name, position, [](const StepScene<3>& s) { return Module<3>::create(s); }});
+// A registered module as the solver uses it: its name (the timing column), position and factory.
+template <int D> struct StepModuleEntry {
+  std::string name;
+  int position = 0;
+  StepModuleFactory<D> make;
+};
+// Registered modules, by position.
+template <int D> std::vector<StepModuleEntry<D>> stepModules();
+
+// Module<D>::create(scene) returns the module or nullptr.
+template <template <int> class Module> bool registerStepModule(const std::string& name, int position, const std::string& description) {
+  addStepModule({name, "at " + std::to_string(position) + ": " + description, {}}, {position, [](const StepScene<2>& s) { return Module<2>::create(s); },
+                                          [](const StepScene<3>& s) { return Module<3>::create(s); }});
   return true;
 }
 
 #define SPH_STEP_MODULE_CAT2(a, b) a##b
 #define SPH_STEP_MODULE_CAT(a, b) SPH_STEP_MODULE_CAT2(a, b)
-#define SPH_STEP_MODULE(Module, name, position)                                                              \
-  static const bool SPH_STEP_MODULE_CAT(sph_step_module_, __LINE__) = ::sph::registerStepModule<Module>(name, position)
+#define SPH_STEP_MODULE(Module, name, position, description)                                                 \
+  static const bool SPH_STEP_MODULE_CAT(sph_step_module_, __LINE__) =                                          \
+      ::sph::registerStepModule<Module>(name, position, description)
 
 } // namespace sph

@@ -17,6 +17,6 @@ public:
   }
 };
 
-SPH_STEP_MODULE(BodyForce, "bodyForce", 450);
+SPH_STEP_MODULE(BodyForce, "bodyForce", 450, "the predictor's body force u* += dt g (scenes with g != 0)");
 
 } // namespace sph

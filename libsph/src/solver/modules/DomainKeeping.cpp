@@ -90,6 +90,6 @@ public:
   }
 };
 
-SPH_STEP_MODULE(DomainKeeping, "domain", 700);
+SPH_STEP_MODULE(DomainKeeping, "domain", 700, "periodic wrap, and fluid that crossed a wall put back inside");
 
 } // namespace sph

@@ -19,6 +19,6 @@ public:
   }
 };
 
-SPH_STEP_MODULE(NeighbourUpdate, "neighbours", 100);
+SPH_STEP_MODULE(NeighbourUpdate, "neighbours", 100, "the neighbour list of the step");
 
 } // namespace sph

@@ -334,6 +334,6 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   st.pressureGradient = std::move(gp);
 }
 
-SPH_STEP_MODULE(PressureProjection, "projection", 500);
+SPH_STEP_MODULE(PressureProjection, "projection", 500, "the pressure Poisson equation, its solve, the projection and the move");
 
 } // namespace sph

@@ -1,5 +1,5 @@
 // Step modules of Fickian particle shifting (Lind et al. 2012; Skillen et al. 2013), in scenes with shifting on:
-//  "shifting" at 250: the concentration gradient while the neighbour list still holds the pair geometry,
+//  "shiftingGradient" at 250: the concentration gradient while the neighbour list still holds the pair geometry,
 //      grad C_i = sum_j V_j [1 + R (w_ij / W(dx))^n] grad w_ij   (fluid rows);
 //  "shifting" at 600: the shift dr_i = -A h |u_i| dt grad C_i, limited to maxShift dx, and the Taylor correction of
 //      the moved particle's values, u_i += dr_i . grad u_i, p_i += dr_i . grad p_i.
@@ -94,7 +94,8 @@ private:
   double A_, maxShift_;
 };
 
-SPH_STEP_MODULE(ShiftingConcentration, "shifting", 250);
-SPH_STEP_MODULE(ShiftingMove, "shifting", 600);
+SPH_STEP_MODULE(ShiftingConcentration, "shiftingGradient", 250,
+                "the concentration gradient of particle shifting, from the pair geometry of the neighbour list");
+SPH_STEP_MODULE(ShiftingMove, "shifting", 600, "Fickian particle shifting and the Taylor correction of the moved values");
 
 } // namespace sph

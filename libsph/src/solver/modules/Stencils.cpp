@@ -22,6 +22,6 @@ private:
   std::string scene_;
 };
 
-SPH_STEP_MODULE(StencilBuild, "stencils", 200);
+SPH_STEP_MODULE(StencilBuild, "stencils", 200, "the stencils of the PPE Laplacian, viscous Laplacian and gradient models");
 
 } // namespace sph

@@ -28,6 +28,6 @@ private:
   std::string model_;
 };
 
-SPH_STEP_MODULE(ViscousTerm, "viscosity", 400);
+SPH_STEP_MODULE(ViscousTerm, "viscosity", 400, "the predictor's viscous term u* += dt nu lap u (scenes with nu > 0)");
 
 } // namespace sph

@@ -55,6 +55,6 @@ private:
   int order_;
 };
 
-SPH_STEP_MODULE(WallTies, "walls", 300);
+SPH_STEP_MODULE(WallTies, "walls", 300, "MLS ties at the wall particles' mirror points and the velocity extension of each wall's boundary-condition model");
 
 } // namespace sph
