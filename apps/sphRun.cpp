@@ -186,9 +186,9 @@ std::vector<std::pair<Located<std::string>, OperatorKind>> namedModels(const Cas
   return m;
 }
 
-// controlDict.libs, then whatever else the named models need; then every name checked with its kind.
-void loadCasePlugins(const Case& c, PluginLoader& loader, const Registry& registry, std::vector<UserError>& errors) {
-  for (const auto& lib : c.control.libs) {
+// controlDict.libs (called by loadCase before it checks the marker types, so plugin boundary conditions count).
+void loadCaseLibraries(PluginLoader& loader, const std::vector<Located<std::string>>& libs, std::vector<UserError>& errors) {
+  for (const auto& lib : libs) {
     try {
       loader.load(lib.value);
     } catch (const UserError& e) {
@@ -200,6 +200,10 @@ void loadCasePlugins(const Case& c, PluginLoader& loader, const Registry& regist
       errors.emplace_back(lib.where, e.message(), hint);
     }
   }
+}
+
+// Whatever else the named models need; then every name checked with its kind.
+void loadCasePlugins(const Case& c, PluginLoader& loader, const Registry& registry, std::vector<UserError>& errors) {
   std::set<std::string> failed;
   for (const auto& [name, kind] : namedModels(c)) {
     if (name.value.empty() || registry.contains(name.value) || failed.count(name.value)) continue;
@@ -326,7 +330,9 @@ int run(const Options& o) {
   if (o.caseDir.empty()) throw UserError("no case directory given", "usage: sphRun -case DIR; see sphRun --help");
 
   std::cout << "sphRun " << SPH_VERSION_STRING << ": case " << o.caseDir << "\n";
-  Case c = loadCase(o.caseDir);
+  Case c = loadCase(o.caseDir, [&](const std::vector<Located<std::string>>& libs, std::vector<UserError>& errors) {
+    loadCaseLibraries(loader, libs, errors);
+  });
   if (o.endTime >= 0) {
     if (o.endTime < c.control.startTime)
       throw UserError("option -endTime " + std::to_string(o.endTime) + " is before startTime " + std::to_string(c.control.startTime));

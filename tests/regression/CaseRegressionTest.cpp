@@ -8,6 +8,7 @@
 //    damping of the classical projection against the theta projection.
 #include "sph/case/Case.hpp"
 #include "sph/app/IsphCase.hpp"
+#include "sph/plugin/PluginLoader.hpp"
 
 #include "../support/CaseCopy.hpp"
 #include "../support/CentrelineDeviation.hpp"
@@ -40,8 +41,22 @@ fs::path freshCopy(const std::string& name, const std::string& endTime = "") {
   return test::caseCopy(name, "regression/" + name, o);
 }
 
+// controlDict.libs through the real loader, as sphRun does (a boundary-condition plugin registers its model when
+// it is loaded; the operator models here are the static ones).
+void loadLibraries(const std::vector<Located<std::string>>& libs, std::vector<UserError>& errors) {
+  static Registry unused; // boundary-condition plugins register no operator models
+  static PluginLoader loader(unused);
+  for (const auto& lib : libs) {
+    try {
+      loader.load(lib.value);
+    } catch (const UserError& e) {
+      errors.emplace_back(lib.where, e.message(), e.hint());
+    }
+  }
+}
+
 void runCase(const fs::path& dir) {
-  const Case c = loadCase(dir.string());
+  const Case c = loadCase(dir.string(), loadLibraries);
   std::ostringstream log;
   RunOptions o;
   o.progress = false;
@@ -266,5 +281,38 @@ TEST(Regression, FreeSlipTopWallGivesTheHalfChannelProfile) {
   std::cout << "free slip: half channel RMS " << dev["halfChannel (all fluid particles)"].rms << " max "
             << dev["halfChannel (all fluid particles)"].max << "; no-slip channel max " << dev["noSlipChannel (all fluid particles)"].max << "\n";
   EXPECT_LT(dev["halfChannel (all fluid particles)"].max, 0.01);
+  EXPECT_GT(dev["noSlipChannel (all fluid particles)"].max, 0.3);
+}
+
+// A boundary condition from a plugin library (plugins/boundary/navierSlip): the Poiseuille channel (g = 0.8,
+// nu = 0.1, dx = 0.05) with Navier slip of length lambda = 0.1 on both walls has the steady profile
+// u = g / (2 nu) (y (1 - y) + lambda) = 4 (y (1 - y) + 0.1), u_max = 1.4, slip velocity 0.4. Run to t = 15
+// (e^-15 of the slowest transient). The no-slip parabola, 0.4 away, is the control. Measured: max 0.0042, 3 s.
+TEST(Regression, NavierSlipPluginGivesTheSlipChannelProfile) {
+  const fs::path d = test::caseCopy("poiseuille", "regression/navierSlipChannel");
+  std::ofstream(d / "constant/geometry.yaml") << "spacing: 0.05\n"
+                                                  "domain: {min: [0, 0], max: [0.5, 1], periodic: [true, false]}\n"
+                                                  "regions:\n"
+                                                  "  - {name: walls, type: box, min: [0, -0.15], max: [0.5, 1.15], marker: wall}\n"
+                                                  "  - {name: fluid, type: box, min: [0, 0], max: [0.5, 1], marker: fluid}\n"
+                                                  "markers:\n  wall: {type: navierSlipWall, slipLength: 0.1}\n";
+  std::ofstream(d / "system/sample.yaml") << "analytic:\n"
+                                              "  - {name: slipChannel, field: velocity, expression: [\"4 * (y * (1 - y) + 0.1)\", \"0\"]}\n"
+                                              "  - {name: noSlipChannel, field: velocity, expression: [\"4 * y * (1 - y)\", \"0\"]}\n";
+  // without the library the marker type is refused, at its line
+  ASSERT_TRUE(test::replaceOnce(d / "system/controlDict.yaml", "endTime: 6", "endTime: 15"));
+  try {
+    loadCase(d.string(), loadLibraries);
+    FAIL() << "navierSlipWall accepted without its plugin";
+  } catch (const UserErrors& e) {
+    EXPECT_NE(std::string(e.what()).find("geometry.yaml:7:16: geometry.markers.wall.type: unknown value 'navierSlipWall'"),
+              std::string::npos) << e.what();
+  }
+  std::ofstream(d / "system/controlDict.yaml", std::ios::app) << "libs: [NavierSlipWall]\n";
+  runCase(d);
+  auto dev = deviationTable(d);
+  std::cout << "Navier slip: slip channel RMS " << dev["slipChannel (all fluid particles)"].rms << " max "
+            << dev["slipChannel (all fluid particles)"].max << "; no-slip channel max " << dev["noSlipChannel (all fluid particles)"].max << "\n";
+  EXPECT_LT(dev["slipChannel (all fluid particles)"].max, 0.01);
   EXPECT_GT(dev["noSlipChannel (all fluid particles)"].max, 0.3);
 }

@@ -807,7 +807,7 @@ void checkWallLayers(const Case& c, Errors& errors) {
 
 // ---- loadCase ---------------------------------------------------------------------------------------------
 
-Case loadCase(const std::string& dir) {
+Case loadCase(const std::string& dir, const LibraryLoader& loadLibraries) {
   if (!fs::is_directory(dir)) throw UserErrors({UserError(ErrorLocation{dir, 0, 0, {}}, "case directory does not exist")});
   Case c;
   c.dir = dir;
@@ -842,6 +842,7 @@ Case loadCase(const std::string& dir) {
   if (control) {
     extractControl({*control, c.path(kControlFile), "controlDict"}, c.control, errors);
     if (c.control.dimension == 2 || c.control.dimension == 3) dim = c.control.dimension;
+    if (loadLibraries) loadLibraries(c.control.libs, errors); // before the marker types are checked
   }
 
   auto schemes = loadFile(kSchemesFile, "schemes", schemesSchema(), true, nullptr);

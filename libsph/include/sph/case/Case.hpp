@@ -26,6 +26,7 @@
 #include "sph/operators/Operator.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -201,9 +202,14 @@ struct Case {
   std::string path(const std::string& relative) const; // dir / relative
 };
 
+// Loads the plugin libraries controlDict.libs names, appending a located error per refusal. loadCase calls it
+// after reading controlDict and before the other files, so that the boundary conditions a plugin registers are
+// valid marker types of constant/geometry.yaml (the app passes its PluginLoader here; the case layer loads nothing).
+using LibraryLoader = std::function<void(const std::vector<Located<std::string>>& libs, std::vector<UserError>& errors)>;
+
 // Load and validate a case directory; throws sph::UserErrors with every problem found. Geometry generation
 // (sph/case/Geometry.hpp) is run once as part of validation, so a loaded case always builds its particles.
-Case loadCase(const std::string& dir);
+Case loadCase(const std::string& dir, const LibraryLoader& loadLibraries = {});
 
 // Reference of every case-file key (type, range, default, description), e.g. for `sphRun --help-case`.
 std::string describeCaseFiles();
