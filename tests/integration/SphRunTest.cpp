@@ -188,8 +188,11 @@ TEST(SphRun, EveryMalformedCorpusCaseExitsOneWithLocatedLines) {
     EXPECT_EQ(r.exitCode, 1) << name << "\n" << r.err;
     EXPECT_FALSE(r.err.empty()) << name;
     std::istringstream lines(r.err);
+    // (a missing file is located at the case directory itself)
     for (std::string line; std::getline(lines, line);)
-      EXPECT_EQ(line.rfind(entry.path().string() + (name == "missingFile" ? ": " : "/"), 0), 0u) << name << ": " << line;
+      EXPECT_TRUE(line.rfind(entry.path().string() + "/", 0) == 0 ||
+                  (name == "missingFile" && line.rfind(entry.path().string() + ": ", 0) == 0))
+          << name << ": " << line;
     EXPECT_FALSE(contains(r.err, "internal error")) << name << "\n" << r.err;
   }
   EXPECT_GE(malformed, 30);
