@@ -453,3 +453,40 @@ TEST(GeometryTest, CsvWallParticlesCarryTheBoundaryPointOfTheirNormalAndDistance
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_NE(std::string(errors[0].what()).find("wall columns need all of nx, ny and distance"), std::string::npos) << errors[0].what();
 }
+
+TEST(GeometryTest, VtpWallParticlesCarryTheBoundaryPointOfTheirNormalAndDistance) {
+  // the ring of the CSV test as a VTP file with point arrays "normal" and "distance" (ParaView writes these)
+  ParticleCloud<2> ring(12);
+  auto& n = ring.vector("normal");
+  auto& d = ring.scalar("distance");
+  for (Index k = 0; k < 12; ++k) {
+    const double a = 2 * M_PI * double(k) / 12, r = 0.55;
+    ring.setX(k, Vec<2>(1 + r * std::cos(a), 1 + r * std::sin(a)));
+    n.row(k) = Vec<2>(3 * std::cos(a), 3 * std::sin(a)).transpose();
+    d[k] = 0.05;
+    ring.marker[size_t(k)] = 1;
+  }
+  const std::string path = (fs::temp_directory_path() / "sph_geometry_ring.vtp").string();
+  writeVtp<2>(path, ring, {"normal", "distance", "marker"});
+  Case c = makeCase(2, 0.1, {0, 0}, {2, 2});
+  Region f;
+  f.name = "ring";
+  f.type = RegionType::File;
+  f.filePath = path;
+  f.marker = "wall";
+  f.markerId = 1;
+  c.geometry.regions = {f};
+  const ParticleCloud<2> p = buildParticles<2>(c);
+  ASSERT_EQ(p.size(), 12);
+  EXPECT_FALSE(p.hasVector("normal")); // turned into the boundary point
+  for (Index i = 0; i < p.size(); ++i)
+    EXPECT_NEAR((p.vector("boundaryPoint").row(i).transpose() - Vec<2>(1, 1)).norm(), 0.5, 1e-12);
+
+  // one of the two arrays alone is refused
+  ring.scalars.erase("distance");
+  writeVtp<2>(path, ring, {"normal", "marker"});
+  std::vector<UserError> errors;
+  readParticleFile<2>(path, {}, errors);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(std::string(errors[0].what()).find("point array 'normal' without 'distance'"), std::string::npos) << errors[0].what();
+}

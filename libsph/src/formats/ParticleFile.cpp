@@ -269,6 +269,28 @@ ParticleCloud<D> readVtpWithOptions(const std::string& path, const ParticleFileO
     if (errors.size() - before < opt.maxErrors)
       errors.emplace_back(ErrorLocation{path, 0, 0, opt.key}, "point " + std::to_string(i) + ": " + msg);
   };
+  // Wall geometry as in a CSV file: point arrays "normal" (the outward normal of the fluid) and "distance" (to the
+  // boundary surface), both or neither, give the field boundaryPoint = x - distance n / |n|.
+  if (c.hasVector("normal") != c.hasScalar("distance")) {
+    errors.emplace_back(ErrorLocation{path, 0, 0, opt.key},
+                        std::string("point array '") + (c.hasVector("normal") ? "normal" : "distance") + "' without '" +
+                            (c.hasVector("normal") ? "distance" : "normal") + "'",
+                        "wall particles need both: the outward normal of the fluid and the distance to the boundary");
+    return {};
+  }
+  if (c.hasVector("normal")) {
+    const auto n = c.vector("normal");
+    const auto dist = c.scalar("distance");
+    auto& bp = c.vector("boundaryPoint");
+    for (Index i = 0; i < c.size(); ++i) {
+      const double len = n.row(i).norm();
+      if (!(dist[i] >= 0) || !std::isfinite(dist[i])) fail(i, "distance must be >= 0, got " + formatNumber(dist[i]));
+      else if (!(len > 0) || !std::isfinite(len)) fail(i, "the normal is zero or not finite");
+      else bp.row(i) = c.position.row(i) - dist[i] / len * n.row(i);
+    }
+    c.vectors.erase("normal");
+    c.scalars.erase("distance");
+  }
   for (Index i = 0; i < c.size(); ++i) {
     if (c.volume[i] == 0.0) c.volume[i] = opt.defaultVolume;
     if (!(c.volume[i] > 0) || !std::isfinite(c.volume[i])) fail(i, "volume must be > 0, got " + formatNumber(c.volume[i]));

@@ -35,7 +35,8 @@ ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOpt
 template <int D> ParticleCloud<D> readCsvParticles(const std::string& path, const ParticleFileOptions& options = {});
 
 // Dispatch on the extension: .csv -> readCsvParticles, .vtp -> readVtpParticles (sph/formats/VtkWriter.hpp) with
-// the same defaults and checks (a VTP file without volume/marker arrays gets the option defaults). `lines`
+// the same defaults and checks (a VTP file without volume/marker arrays gets the option defaults; its point arrays
+// "normal" (3 components) and "distance" stand for the CSV wall columns nx, ny[, nz] and distance). `lines`
 // (optional) receives each particle's CSV line, or 0 for VTP points (which have no line).
 template <int D>
 ParticleCloud<D> readParticleFile(const std::string& path, const ParticleFileOptions& options,
