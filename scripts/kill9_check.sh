@@ -36,9 +36,9 @@ writeInterval: 0.01
 writeFields: [velocity, pressure, shift]
 checkpoint: {steps: 1, keep: 2}
 YAML
-# No steady-state stop: with an output every 0.01 the kinetic-energy test ends the run at t = 2.6 (step 500), and
-# when the killed runs had got that far the final run ended there before the stop file was read (the test failed
-# on a fast, quiet machine, seventh and eighth sessions).
+# No steady-state stop: with an output every 0.01 the kinetic-energy test ends the run at t = 2.6 (step 500). On a
+# fast, quiet machine the killed runs get that far, and the final run would then end there before the stop file is
+# read.
 sed -i 's/^steadyStateTolerance:.*/steadyStateTolerance: 0/' "$dir/system/solver.yaml"
 grep -q "^steadyStateTolerance: 0$" "$dir/system/solver.yaml" || { echo "kill9_check: cannot disable the steady-state stop"; exit 1; }
 export OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive

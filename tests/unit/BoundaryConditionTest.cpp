@@ -1,6 +1,7 @@
 // Boundary-condition models (sph/boundary): wall velocity and acceleration at the boundary points, the velocity
 // extension, and the table the case files select from.
 #include "sph/boundary/BoundaryConditionTable.hpp"
+#include "sph/core/Error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -80,4 +81,20 @@ TEST(BoundaryCondition, FreeSlipWallReversesOnlyTheNormalComponent) {
   const Vec<2> n(s, s), t(-s, s);
   EXPECT_NEAR(out[0].dot(n), -um.dot(n), 1e-15);
   EXPECT_NEAR(out[0].dot(t), um.dot(t), 1e-15);
+}
+
+TEST(BoundaryCondition, RegularisedLidVanishesAtItsEndsWithZeroSlope) {
+  // U = value 16 s^2 (1 - s)^2 along extent [0, 2]: 0 at both ends (and beyond, clamped), value at the middle
+  auto bc = makeBoundaryCondition<2>("regularisedLid", {{"value", {3, 0}}, {"extent", {0, 2}}});
+  auto w = points<2>({Vec<2>(-0.1, 1.05), Vec<2>(0.5, 1.05), Vec<2>(1.0, 1.05), Vec<2>(2.1, 1.05)},
+                     {Vec<2>(0.0, 1.0), Vec<2>(0.5, 1.0), Vec<2>(1.0, 1.0), Vec<2>(2.0, 1.0)});
+  bc->setUp(w);
+  EXPECT_EQ(w.velocity[0], Vec<2>::Zero());
+  EXPECT_NEAR((w.velocity[1] - Vec<2>(3 * 16 * 0.0625 * 0.5625, 0)).norm(), 0, 1e-15); // s = 1/4
+  EXPECT_NEAR((w.velocity[2] - Vec<2>(3, 0)).norm(), 0, 1e-15);
+  EXPECT_EQ(w.velocity[3], Vec<2>::Zero());
+  std::vector<Vec<2>> out(4);
+  bc->extendVelocity(w, std::vector<Vec<2>>(4, Vec<2>(1, 1)), out);
+  EXPECT_NEAR((out[2] - Vec<2>(5, -1)).norm(), 0, 1e-15); // 2 U - u_m
+  EXPECT_THROW(makeBoundaryCondition<2>("regularisedLid", {{"value", {1, 0}}}), UserError); // no extent
 }

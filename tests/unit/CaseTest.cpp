@@ -511,7 +511,12 @@ TEST(CaseTest, ParticleLimitIsAdjustable) {
 TEST(CaseTest, MarkerTypeWithoutAModelIsRefused) {
   const UserError e = expectOnlyError("markerTypeInlet", "constant/geometry.yaml", 15, 11, "geometry.markers.intake.type",
                                       "unknown value 'inlet'");
-  EXPECT_NE(std::string(e.what()).find("valid: fluid, lid, slipWall, wall"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("valid: fluid, lid, regularisedLid, slipWall, wall"), std::string::npos) << e.what();
+}
+
+TEST(CaseTest, MarkerValuesTheModelCannotHonourAreRefused) {
+  expectOnlyError("regularisedLidWithoutExtent", "constant/geometry.yaml", 14, 3, "geometry.markers.top",
+                  "regularisedLid needs extent: [x0, x1] with x1 > x0");
 }
 
 TEST(CaseTest, MarkerParameterTheModelDoesNotDeclareIsRefused) {

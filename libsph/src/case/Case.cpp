@@ -547,6 +547,14 @@ void extractGeometry(MapView m, const std::string& caseDir, int dim, GeometrySet
         }
         numbersOf(p->second, mk.parameters[key]); // (a malformed value was reported by the schema)
       }
+    if (model && (dim == 2 || dim == 3)) { // the model itself refuses values it cannot honour (e.g. a missing extent)
+      try {
+        if (dim == 2) model->make2(mk.parameters);
+        else model->make3(mk.parameters);
+      } catch (const UserError& e) {
+        errors.emplace_back(mk.where, e.message(), e.hint());
+      }
+    }
     mk.id = -1;
     long long id;
     if (yaml::parseInt(mv.get("id"), id)) {

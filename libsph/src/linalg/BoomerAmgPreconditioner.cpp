@@ -119,7 +119,7 @@ public:
     HYPRE_BoomerAMGSetPrintLevel(amg, 0);
     // The hierarchy's settings; the smoothing is ParallelVCycle's (one forward hybrid l1-Gauss-Seidel sweep down,
     // one backward sweep up: half the work of a symmetric sweep at both, for 6.8 against 6 iterations per step at
-    // 1e4 and 4.6 against 3.6 at 1e6 with hypre's cycle, and faster steps; docs/results/performance.md, round 9).
+    // 1e4 and 4.6 against 3.6 at 1e6 with hypre's cycle, and faster steps; docs/results/performance.md).
     // hypre's relaxation is set to Jacobi only so that its set-up computes no l1 norms of its own.
     HYPRE_BoomerAMGSetCoarsenType(amg, 10); // HMIS
     HYPRE_BoomerAMGSetInterpType(amg, 6);   // extended+i

@@ -96,9 +96,9 @@ public:
   // Reorder the particles: particle k becomes the old particle order[k] (every field follows). order must be a
   // permutation of 0..size()-1.
   // Every field keeps its own storage: the rows are gathered into one scratch array and copied back. A fresh
-  // array per field (as before) put these long-lived arrays at new heap addresses twice per ISPH step (into cell
-  // order and back), between the step's large short-lived arrays, and the heap grew around them
-  // (docs/results/performance.md, round 10).
+  // array per field would put these long-lived arrays at new heap addresses twice per ISPH step (into cell order
+  // and back), between the step's large short-lived arrays, and the heap would grow around them
+  // (docs/results/performance.md).
   void permute(const std::vector<Index>& order) {
     SPH_CHECK(Index(order.size()) == size(), "permutation of " << order.size() << " for " << size() << " particles");
     const Index n = size();

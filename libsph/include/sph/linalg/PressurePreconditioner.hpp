@@ -1,5 +1,5 @@
 // PressurePreconditioner: the preconditioner of the pressure Poisson solve, behind one small interface, so that
-// the Krylov solver (BiCGSTAB, IsphSolver step 5) does not depend on which one a case chooses.
+// the Krylov solver (BiCGSTAB or GMRES, IsphSolver step 5) does not depend on which one a case chooses.
 //
 //   ilu0  incomplete LU with zero fill (IluZeroPreconditioner.cpp), rows in the order D0, D1, S: the two halves of
 //         the cell-ordered rows minus S, the band of rows coupling them. D0 and D1 are factorised and solved by
@@ -19,7 +19,7 @@
 //         are copied out and hypre's objects freed. The cycle is ParallelVCycle (sph/linalg/ParallelVCycle.hpp):
 //         one forward hybrid l1-Gauss-Seidel sweep down, one backward sweep up, a dense LU on the coarsest level,
 //         threaded and bit-identical for any thread count (Debian's hypre cycles on one thread: at 1e6 particles
-//         that was half of a 2-thread step). Between set-ups the finest level is the step's own matrix
+//         its cycle takes half of a 2-thread step). Between set-ups the finest level is the step's own matrix
 //         (useMatrix). ppe.solver auto takes GMRES with it. Its iteration count stays nearly flat in N, which is
 //         what the solve needs at 10^5..10^6 particles.
 //   twoLevel  ilu0 plus an additive coarse correction P A_c^-1 P^T on plain aggregates (TwoLevelPreconditioner.cpp):
@@ -27,16 +27,16 @@
 //         1e-2: 11.9 products per step against 16.7, 0.61-0.68 of ilu0's PPE time. Not chosen by auto: its coarse
 //         problem grows with N, and at 10^6 amg is the method that scales.
 //
-//   auto  ilu0 up to kAutoAmgAbove unknowns in 2D (kAutoAmgAbove3D in 3D), amg above. Measured (December 15, quiet machine, default OpenMP wait
-//         policy; sphBench --only isph --ppe ilut,ilu0,amg, periodic Taylor-Green, one step, 1 / 2 threads, ilu0
-//         still in natural order): N = 1e4: ilut 85 / 67 ms, ilu0 62 / 46 ms, amg 65 / 47 ms; N = 4e4: ilut
-//         391 / 301 ms, ilu0 259 / 202 ms, amg 208 / 157 ms. On the Re = 1000 cavity (11,236 particles, first
-//         0.5 L/U = 193 steps): two-domain ilu0 13.0 s on 1 thread and 8.0 s on 2 (41.5 iterations per step),
-//         ilut 14.3 s on 2 threads (21.2), amg 12.1 s on 2 threads (12.5).
+//   auto  ilu0 up to kAutoAmgAbove unknowns in 2D (kAutoAmgAbove3D in 3D), amg above. Measured on a quiet machine
+//         with the default OpenMP wait policy (sphBench --only isph --ppe ilut,ilu0,amg, periodic Taylor-Green, one
+//         step, 1 / 2 threads, ilu0 in natural row order): N = 1e4: ilut 85 / 67 ms, ilu0 62 / 46 ms, amg 65 /
+//         47 ms; N = 4e4: ilut 391 / 301 ms, ilu0 259 / 202 ms, amg 208 / 157 ms. On the Re = 1000 cavity (11,236
+//         particles, first 0.5 L/U = 193 steps): two-domain ilu0 13.0 s on 1 thread and 8.0 s on 2 (41.5
+//         iterations per step), ilut 14.3 s on 2 threads (21.2), amg 12.1 s on 2 threads (12.5).
 //         In 3D the switch is at kAutoAmgAbove3D = 2e5: ilu0's iterations grow more slowly there (12.7 at 1e4,
 //         22.7 at 1e5, 33 at 2e5), and on 2 threads a step took 2.55 s with ilu0 against 3.56 s with amg at 1e5,
-//         5.41 s against 7.86 s at 2e5 (sphBench --dims 3 --threads 2 --only isph --ppe ilu0,amg, December 15,
-//         third session); ilu0 also needs less memory (6.9 against 9.4-9.5 kB per particle).
+//         5.41 s against 7.86 s at 2e5 (sphBench --dims 3 --threads 2 --only isph --ppe ilu0,amg); ilu0 also needs
+//         less memory (6.9 against 9.4-9.5 kB per particle).
 
 // Both expect the PPE rows with positive diagonals (IsphSolver assembles -Laplacian in the fluid rows), which
 // is the sign convention algebraic multigrid needs (an M-matrix-like operator); ILUT is invariant to row signs.

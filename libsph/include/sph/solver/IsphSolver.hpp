@@ -17,8 +17,9 @@
 //                  a = PPE stencil; theta = projectionTheta, 1 by default, so that w* = u*)
 //                  p_w - sum_k psi_wk p_k = rho (g - a(b_w)) . (x_w - m(w))   (wall rows: dp/dn = rho (g - a).n,
 //                  a the wall's acceleration, e.g. centripetal on a rotating cylinder)
-//      assembled in one sparse matrix, solved by BiCGSTAB or GMRES + ilu0, ILUT or AMG (refreshed every few steps)
-//      from a warm start (ppeWarmStart: the last two pressures extrapolated, the last one, or their mean).
+//      assembled in one sparse matrix, solved by BiCGSTAB or GMRES (ppe.solver) + ilu0, ILUT, AMG or twoLevel
+//      (ppe.preconditioner, refreshed every few steps) from a warm start (ppe.warmStart: the last two pressures
+//      extrapolated, the last one, or their mean).
 //      Rows sum to zero, so the constant is the null space: the zero-mean constraint closes the system
 //      as a rank-one term (A + 1 w^T) p = b (w = fluid volume fractions), which spreads the incompatibility of
 //      the non-symmetric system uniformly, like a Lagrange multiplier.

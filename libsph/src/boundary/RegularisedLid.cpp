@@ -1,0 +1,51 @@
+// RegularisedLid<D>: a lid whose velocity vanishes at its ends with zero slope, so that the cavity's corners are
+// no longer singular (the regularised lid-driven cavity, e.g. Shen 1991; Botella & Peyret 1998, section 5):
+//
+//   U(b) = value 16 s^2 (1 - s)^2,   s = (b_x - extent[0]) / (extent[1] - extent[0]) clamped to [0, 1],
+//   u_w  = 2 U(b) - u_m                                              (the no-slip extension, as `wall`)
+// with b the wall particle's boundary point, so the profile is continuous with the fixed side walls and its peak,
+// value, is at the lid's middle.
+#include "sph/boundary/BoundaryConditionTable.hpp"
+#include "sph/core/Error.hpp"
+
+#include <algorithm>
+
+namespace sph {
+
+template <int D> class RegularisedLid : public BoundaryCondition<D> {
+public:
+  static std::vector<BoundaryParameter> parameters() {
+    return {{"value", 0, "lid velocity at the middle of its extent"},
+            {"extent", 2, "regularisedLid: [x0, x1], the lid's ends along x (U = 0 there)"}};
+  }
+  explicit RegularisedLid(const BoundaryValues& v) {
+    if (auto it = v.find("value"); it != v.end())
+      for (int d = 0; d < D && size_t(d) < it->second.size(); ++d) peak_[d] = it->second[size_t(d)];
+    const auto e = v.find("extent");
+    if (e == v.end() || e->second.size() != 2 || !(e->second[1] > e->second[0]))
+      throw UserError("regularisedLid needs extent: [x0, x1] with x1 > x0");
+    x0_ = e->second[0];
+    x1_ = e->second[1];
+  }
+  void setUp(WallPoints<D>& w) const override {
+    w.velocity.resize(w.size());
+    w.acceleration.assign(w.size(), Vec<D>::Zero());
+    for (size_t k = 0; k < w.size(); ++k) {
+      const double s = std::clamp((w.boundaryPoint[k][0] - x0_) / (x1_ - x0_), 0.0, 1.0);
+      w.velocity[k] = 16.0 * s * s * (1 - s) * (1 - s) * peak_;
+    }
+  }
+  void extendVelocity(const WallPoints<D>& w, const std::vector<Vec<D>>& mirrorVelocity,
+                      std::vector<Vec<D>>& out) const override {
+    for (size_t k = 0; k < w.size(); ++k) out[k] = 2.0 * w.velocity[k] - mirrorVelocity[k];
+  }
+
+private:
+  Vec<D> peak_ = Vec<D>::Zero();
+  double x0_ = 0, x1_ = 1;
+};
+
+SPH_BOUNDARY_CONDITION(RegularisedLid, "regularisedLid",
+                       "no-slip lid with the velocity value 16 s^2 (1 - s)^2 along its extent (no corner singularity)");
+
+} // namespace sph
