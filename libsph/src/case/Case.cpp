@@ -4,6 +4,7 @@
 // To add a key: add it to the file's schema function below (type, default, description), then read it in
 // the matching extract function. system/solver.yaml has no schema here: its keys are declared by the solver parts
 // that read them (sph/core/Parameters.hpp) and its schema is made from those declarations.
+#include "sph/core/Names.hpp"
 #include "sph/case/Case.hpp"
 
 #include "sph/boundary/BoundaryConditionTable.hpp"
@@ -65,12 +66,6 @@ constexpr const char* kSampleFile = "system/sample.yaml";
 template <class E> E enumIndex(const std::vector<std::string>& names, const std::string& s, E fallback) {
   const auto it = std::find(names.begin(), names.end(), s);
   return it == names.end() ? fallback : E(it - names.begin());
-}
-
-std::string formatNumber(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
 }
 
 // ---- expressions ------------------------------------------------------------------------------------------
@@ -419,8 +414,8 @@ struct MapView {
 // ---- extraction and cross-key checks ---------------------------------------------------------------------
 
 void extractControl(MapView m, ControlSettings& c, Errors& errors) {
-  const auto* application = applicationTable().find(m.str("application", "operators")); // (unknown: reported)
-  c.application = application ? application->payload : Application::Operators;
+  c.application = Application::Operators; // (an unknown name was reported by the schema)
+  applicationTable().lookup(m.str("application", "operators"), c.application);
   c.dimension = int(m.integer("dimension", 0));
   c.startTime = m.num("startTime", 0.0);
   const auto end = m.optNum("endTime");

@@ -1,4 +1,5 @@
 // Geometry: lattice filling of box regions, file regions, painting order, disorder, domain checks.
+#include "sph/core/Names.hpp"
 #include "sph/case/Geometry.hpp"
 
 #include "sph/formats/ParticleFile.hpp"
@@ -13,12 +14,6 @@
 namespace sph {
 
 namespace {
-
-std::string formatNumber(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 template <int D> Vec<D> toVec(const std::vector<double>& v) {
   Vec<D> out = Vec<D>::Zero();

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <sstream>
 
 namespace sph {
 
@@ -31,6 +32,12 @@ std::string closestMatch(const std::string& word, const std::vector<std::string>
     }
   }
   return best;
+}
+
+std::string formatNumber(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
 }
 
 std::string joinNames(const std::vector<std::string>& names) {

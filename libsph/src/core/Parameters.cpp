@@ -10,12 +10,6 @@ namespace sph {
 
 namespace {
 
-std::string formatNumber(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 const char* typeName(ParameterSpec::Type t) {
   switch (t) {
   case ParameterSpec::Type::Number: return "a number";

@@ -1,4 +1,5 @@
 // ParticleFile: CSV particle reader with located errors; extension dispatch (.csv here, .vtp via VtkWriter).
+#include "sph/core/Names.hpp"
 #include "sph/formats/ParticleFile.hpp"
 
 #include "sph/formats/VtkWriter.hpp"
@@ -55,12 +56,6 @@ bool toInt(const std::string& s, long long& v) {
   const char* e = s.data() + s.size();
   const auto r = std::from_chars(b, e, v);
   return r.ec == std::errc() && r.ptr == e && b != e;
-}
-
-std::string formatNumber(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
 }
 
 } // namespace

@@ -1,4 +1,5 @@
 // YamlSchema: type checks, range checks, unknown/missing keys and default filling for YAML mappings.
+#include "sph/core/Names.hpp"
 #include "sph/formats/YamlSchema.hpp"
 
 #include <algorithm>
@@ -13,12 +14,6 @@
 namespace sph::yaml {
 
 namespace {
-
-std::string formatNumber(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 std::string childKey(const std::string& prefix, const std::string& name) {
   return prefix.empty() ? name : prefix + "." + name;

@@ -18,11 +18,7 @@ const bool listed = (kernelTable(), true); // in the catalogue from the start (s
 
 std::vector<std::string> kernelNames() { return kernelTable().names(); }
 
-bool parseKernel(const std::string& s, KernelType& out) {
-  const auto* e = kernelTable().find(s);
-  if (e) out = e->payload;
-  return e != nullptr;
-}
+bool parseKernel(const std::string& s, KernelType& out) { return kernelTable().lookup(s, out); }
 
 std::string kernelName(KernelType t) {
   for (const auto& e : kernelTable().entries())

@@ -19,10 +19,6 @@ const bool listed = (krylovSolverTable(), true); // in the catalogue from the st
 
 std::vector<std::string> krylovSolverNames() { return krylovSolverTable().names(); }
 
-bool parseKrylovSolver(const std::string& s, KrylovSolver& k) {
-  const auto* e = krylovSolverTable().find(s);
-  if (e) k = e->payload;
-  return e != nullptr;
-}
+bool parseKrylovSolver(const std::string& s, KrylovSolver& k) { return krylovSolverTable().lookup(s, k); }
 
 } // namespace sph

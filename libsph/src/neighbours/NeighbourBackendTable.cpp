@@ -16,10 +16,6 @@ const bool listed = (neighbourBackendTable(), true); // in the catalogue from th
 
 std::vector<std::string> neighbourBackendNames() { return neighbourBackendTable().names(); }
 
-bool parseNeighbourBackend(const std::string& s, NeighbourBackend& b) {
-  const auto* e = neighbourBackendTable().find(s);
-  if (e) b = e->payload;
-  return e != nullptr;
-}
+bool parseNeighbourBackend(const std::string& s, NeighbourBackend& b) { return neighbourBackendTable().lookup(s, b); }
 
 } // namespace sph

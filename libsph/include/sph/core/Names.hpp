@@ -11,5 +11,7 @@ size_t editDistance(const std::string& a, const std::string& b);
 std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates);
 // "a, b, c"
 std::string joinNames(const std::vector<std::string>& names);
+// A number as a message shows it: the shortest of six significant digits ("0.2", "1e-08").
+std::string formatNumber(double v);
 
 } // namespace sph

@@ -69,6 +69,12 @@ public:
       std::stable_sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) { return a.info.name < b.info.name; });
     return *this;
   }
+  // The payload of `name` into `out`; false (out untouched) when there is no such entry.
+  bool lookup(const std::string& name, Payload& out) const {
+    const Entry* e = find(name);
+    if (e) out = e->payload;
+    return e != nullptr;
+  }
   const Entry* find(const std::string& name) const {
     for (const auto& e : entries_)
       if (e.info.name == name) return &e;
