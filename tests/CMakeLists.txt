@@ -29,7 +29,7 @@ set_target_properties(sphplugin_WrongAbi PROPERTIES PREFIX "" CXX_VISIBILITY_PRE
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-plugins)
 file(GLOB integration_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*Test.cpp)
 sph_test(integrationTests LABEL integration SOURCES ${integration_sources})
-get_property(sph_plugin_ids GLOBAL PROPERTY SPH_STATIC_PLUGINS)
+get_property(sph_plugin_ids GLOBAL PROPERTY SPH_PLUGINS) # the .so files, also those not linked statically
 foreach(id IN LISTS sph_plugin_ids)
   add_dependencies(integrationTests sphplugin_${id})
 endforeach()
@@ -62,6 +62,7 @@ target_link_libraries(integrationTests PRIVATE ${VTK_LIBRARIES})
 set(sph_re100_tolerance SPH_RE100_RMS=0.01 SPH_RE100_MAX=0.02)
 sph_test(regressionTests LABEL regression SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/regression/CaseRegressionTest.cpp)
 target_compile_definitions(regressionTests PRIVATE ${sph_re100_tolerance})
+add_dependencies(regressionTests sphplugin_NavierSlipWall) # loaded by its boundary-condition test
 
 # kill -9 at random moments (scripts/kill9_check.sh): the newest checkpoint and every .pvd entry stay readable,
 # and --restart continues from what a killed run left. A fixed seed, so a failure repeats.
