@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# cavity_botella_study.sh: the Re = 1000 cavity (cases/lidDrivenCavityRe1000's settings) at N particles per side,
+# with the singular lid (`lid`) or the regularised one (`regularisedLid`, U = 16 x^2 (1 - x)^2), its centrelines
+# sampled by quadratic MLS and compared with Botella & Peyret (1998) (../shared/reference/botella1998).
+#
+#   scripts/cavity_botella_study.sh singular|regularised N [N ...]
+#
+# Walls are 3 dx thick at every N. Runs go to ${STUDY_DIR:-build/studies}/cavity_<variant>_N<N> on ${THREADS:-2}
+# threads (ENDTIME overrides t = 50); a finished run is reused. scripts/cavity_self_convergence.py compares runs.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+if (($# < 2)); then sed -n 2,10p "$0" >&2; exit 2; fi
+variant=$1
+shift
+case $variant in
+  singular) lid="{type: lid, value: [100, 0]}" ;;
+  regularised) lid="{type: regularisedLid, value: [100, 0], extent: [0, 100]}" ;;
+  *) echo "cavity_botella_study.sh: variant must be singular or regularised, not '$variant'" >&2; exit 2 ;;
+esac
+study=${STUDY_DIR:-build/studies}
+for n in "$@"; do
+  run="$study/cavity_${variant}_N$n"
+  if [[ ! -f $run/postProcessing/deviation.md ]]; then
+    read -r dx lo hi < <(python3 -c "d = 100 / $n; print(d, -3 * d, 100 + 3 * d)")
+    rm -rf "$run"; mkdir -p "$run"
+    cp -r cases/lidDrivenCavityRe1000/system cases/lidDrivenCavityRe1000/constant "$run/"
+    cp ../shared/reference/botella1998/botella1998_re1000_{u,v}.csv "$run/constant/"
+    cat > "$run/constant/geometry.yaml" <<G
+spacing: $dx
+domain: {min: [0, 0], max: [100, 100]}
+regions:
+  - {name: walls, type: box, min: [$lo, $lo], max: [$hi, $hi], marker: wall}
+  - {name: lid, type: box, min: [$lo, 100], max: [$hi, $hi], marker: lid}
+  - {name: fluid, type: box, min: [0, 0], max: [100, 100], marker: fluid}
+markers:
+  wall: {type: wall, value: [0, 0]}
+  lid: $lid
+G
+    cat > "$run/system/sample.yaml" <<S
+interpolation: quadratic
+lines:
+  - {name: u_vertical_centreline, start: [50.0, 0], end: [50.0, 100], points: 101, field: velocity, component: 0,
+     reference: {file: constant/botella1998_re1000_u.csv, axis: 1, coordinateScale: 100, valueScale: 100}}
+  - {name: v_horizontal_centreline, start: [0, 50.0], end: [100, 50.0], points: 101, field: velocity, component: 1,
+     reference: {file: constant/botella1998_re1000_v.csv, axis: 0, coordinateScale: 100, valueScale: 100}}
+S
+    sed -i 's/^writeInterval:.*/writeInterval: 5/' "$run/system/controlDict.yaml"
+    if [[ -n ${ENDTIME:-} ]]; then sed -i "s/^endTime:.*/endTime: $ENDTIME/" "$run/system/controlDict.yaml"; fi
+    build/bin/sphRun -case "$run" -threads "${THREADS:-2}" --no-progress > "$run/log.txt" 2>&1 ||
+      { echo "$run: failed: $(tail -1 "$run/log.txt")"; continue; }
+  fi
+  echo "$run: $(grep -o 'in [0-9.]* s' "$run/log.txt" | tail -1)"
+  grep "vs reference" "$run/log.txt" | sed 's/^/  /'
+done
