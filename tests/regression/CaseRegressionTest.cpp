@@ -258,15 +258,33 @@ TEST(Regression, DuctPoiseuille3DIsSecondOrder) {
   EXPECT_LT(std::abs(order("planeChannel (all fluid particles)")), 0.3); // negative control
 }
 
+namespace {
+
+// The channel cases below: dx = 0.05 in [0, 0.5] x [0, 1], periodic in x; their regions follow.
+const char* const kChannelDomain = "spacing: 0.05\n"
+                                   "domain: {min: [0, 0], max: [0.5, 1], periodic: [true, false]}\n"
+                                   "regions:\n";
+
+// The analytic comparison `profile` within 1 % and the control `control` more than 0.3 away (max over every fluid
+// particle, postProcessing/deviation.md).
+void expectProfileNotControl(const fs::path& d, const std::string& what, const std::string& profile, const std::string& control) {
+  auto dev = deviationTable(d);
+  const std::string p = profile + " (all fluid particles)", c = control + " (all fluid particles)";
+  std::cout << what << ": " << profile << " RMS " << dev[p].rms << " max " << dev[p].max << "; " << control << " max "
+            << dev[c].max << "\n";
+  EXPECT_LT(dev[p].max, 0.01);
+  EXPECT_GT(dev[c].max, 0.3);
+}
+
+} // namespace
+
 // A free-slip wall in the solver: the Poiseuille case with its top wall made `slipWall` (and g = 0.2, dx = 0.05)
 // is the lower half of a channel of height 2, u = (g / nu) (y - y^2 / 2), u_max = 1 at the slip wall. Run to t = 40
 // (the slowest transient decays as exp(-nu (pi / 2)^2 t), e^-10). The no-slip profile g y (1 - y) / (2 nu) is
 // the control: the comparison tells the two apart. Measured: max 0.00082 u_max over every fluid particle, 7 s.
 TEST(Regression, FreeSlipTopWallGivesTheHalfChannelProfile) {
   const fs::path d = test::caseCopy("poiseuille", "regression/freeSlipChannel");
-  std::ofstream(d / "constant/geometry.yaml") << "spacing: 0.05\n"
-                                                  "domain: {min: [0, 0], max: [0.5, 1], periodic: [true, false]}\n"
-                                                  "regions:\n"
+  std::ofstream(d / "constant/geometry.yaml") << kChannelDomain <<
                                                   "  - {name: bottom, type: box, min: [0, -0.15], max: [0.5, 0], marker: wall}\n"
                                                   "  - {name: top, type: box, min: [0, 1], max: [0.5, 1.15], marker: top}\n"
                                                   "  - {name: fluid, type: box, min: [0, 0], max: [0.5, 1], marker: fluid}\n"
@@ -277,11 +295,7 @@ TEST(Regression, FreeSlipTopWallGivesTheHalfChannelProfile) {
                                               "  - {name: noSlipChannel, field: velocity, expression: [\"y * (1 - y)\", \"0\"]}\n";
   ASSERT_TRUE(test::replaceOnce(d / "system/controlDict.yaml", "endTime: 6", "endTime: 40"));
   runCase(d);
-  auto dev = deviationTable(d);
-  std::cout << "free slip: half channel RMS " << dev["halfChannel (all fluid particles)"].rms << " max "
-            << dev["halfChannel (all fluid particles)"].max << "; no-slip channel max " << dev["noSlipChannel (all fluid particles)"].max << "\n";
-  EXPECT_LT(dev["halfChannel (all fluid particles)"].max, 0.01);
-  EXPECT_GT(dev["noSlipChannel (all fluid particles)"].max, 0.3);
+  expectProfileNotControl(d, "free slip", "halfChannel", "noSlipChannel");
 }
 
 // A boundary condition from a plugin library (plugins/boundary/navierSlip): the Poiseuille channel (g = 0.8,
@@ -290,9 +304,7 @@ TEST(Regression, FreeSlipTopWallGivesTheHalfChannelProfile) {
 // (e^-15 of the slowest transient). The no-slip parabola, 0.4 away, is the control. Measured: max 0.0042, 3 s.
 TEST(Regression, NavierSlipPluginGivesTheSlipChannelProfile) {
   const fs::path d = test::caseCopy("poiseuille", "regression/navierSlipChannel");
-  std::ofstream(d / "constant/geometry.yaml") << "spacing: 0.05\n"
-                                                  "domain: {min: [0, 0], max: [0.5, 1], periodic: [true, false]}\n"
-                                                  "regions:\n"
+  std::ofstream(d / "constant/geometry.yaml") << kChannelDomain <<
                                                   "  - {name: walls, type: box, min: [0, -0.15], max: [0.5, 1.15], marker: wall}\n"
                                                   "  - {name: fluid, type: box, min: [0, 0], max: [0.5, 1], marker: fluid}\n"
                                                   "markers:\n  wall: {type: navierSlipWall, slipLength: 0.1}\n";
@@ -310,9 +322,5 @@ TEST(Regression, NavierSlipPluginGivesTheSlipChannelProfile) {
   }
   std::ofstream(d / "system/controlDict.yaml", std::ios::app) << "libs: [NavierSlipWall]\n";
   runCase(d);
-  auto dev = deviationTable(d);
-  std::cout << "Navier slip: slip channel RMS " << dev["slipChannel (all fluid particles)"].rms << " max "
-            << dev["slipChannel (all fluid particles)"].max << "; no-slip channel max " << dev["noSlipChannel (all fluid particles)"].max << "\n";
-  EXPECT_LT(dev["slipChannel (all fluid particles)"].max, 0.01);
-  EXPECT_GT(dev["noSlipChannel (all fluid particles)"].max, 0.3);
+  expectProfileNotControl(d, "Navier slip", "slipChannel", "noSlipChannel");
 }
