@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Plot the centreline profiles of a lid-driven cavity case against its reference data (Ghia et al. 1982).
+"""Plot the centreline profiles of a lid-driven cavity case against its reference data (Botella & Peyret 1998, Ghia
+et al. 1982: each comparison names its data set in its `source` column).
 
 usage: plot_cavity.py CASE_DIR [OUT.png]
 Reads CASE_DIR/postProcessing/*_vs_reference.csv (written by sphRun at the end of an isph run) and the latest
@@ -35,20 +36,21 @@ def main():
     sample_root = os.path.join(pp, "sample")
     times = sorted(os.listdir(sample_root), key=float) if os.path.isdir(sample_root) else []
     latest = os.path.join(sample_root, times[-1]) if times else None
-    refs = sorted(f for f in os.listdir(pp) if f.endswith("_vs_reference.csv"))
-    fig, axes = plt.subplots(1, max(1, len(refs)), figsize=(5.5 * max(1, len(refs)), 5))
-    if len(refs) <= 1:
+    names = sorted(f[: -len("_vs_reference.csv")] for f in os.listdir(pp) if f.endswith("_vs_reference.csv"))
+    # One panel per sample line; a comparison named <line>_<suffix> (the same line against a second data set, e.g.
+    # u_vertical_centreline_ghia) joins the panel of <line>.
+    panels = {}
+    for n in sorted(names, key=len):
+        base = next((b for b in panels if n.startswith(b + "_")), n)
+        panels.setdefault(base, []).append(n)
+    fig, axes = plt.subplots(1, max(1, len(panels)), figsize=(5.5 * max(1, len(panels)), 5))
+    if len(panels) <= 1:
         axes = [axes]
-    for ax, ref in zip(axes, refs):
-        name = ref[: -len("_vs_reference.csv")]
-        rows = read(os.path.join(pp, ref))
-        rc = [float(r["coordinate"]) for r in rows]
-        rv = [float(r["reference"]) for r in rows]
-        dev = [abs(float(r["deviation_over_scale"])) for r in rows]
-        rms = (sum(d * d for d in dev) / len(dev)) ** 0.5 if dev else float("nan")
-        vertical = name.startswith("u")
-        if latest and os.path.exists(os.path.join(latest, name + ".csv")):
-            srows = read(os.path.join(latest, name + ".csv"))
+    markers = ["ko", "rs", "b^"]
+    for ax, (line, comparisons) in zip(axes, sorted(panels.items())):
+        vertical = line.startswith("u")
+        if latest and os.path.exists(os.path.join(latest, line + ".csv")):
+            srows = read(os.path.join(latest, line + ".csv"))
             key = [k for k in srows[0].keys() if k not in ("s", "x", "y", "z")][0]
             coord = "y" if vertical else "x"
             c = [float(r[coord]) for r in srows]
@@ -57,13 +59,27 @@ def main():
                 ax.plot(v, c, "-", label="libsph (t = %s)" % times[-1])
             else:
                 ax.plot(c, v, "-", label="libsph (t = %s)" % times[-1])
+        title = [line]
+        for k, name in enumerate(comparisons):
+            rows = read(os.path.join(pp, name + "_vs_reference.csv"))
+            source = rows[0].get("source", "reference") if rows else "reference"
+            label = ("Botella & Peyret 1998" if source.startswith("botella1998") else
+                     "Ghia et al. 1982" if source.startswith("ghia1982") else source)
+            rc = [float(r["coordinate"]) for r in rows]
+            rv = [float(r["reference"]) for r in rows]
+            dev = [abs(float(r["deviation_over_scale"])) for r in rows]
+            rms = (sum(d * d for d in dev) / len(dev)) ** 0.5 if dev else float("nan")
+            m = markers[k % len(markers)]
+            if vertical:
+                ax.plot(rv, rc, m, mfc="none", label=label)
+            else:
+                ax.plot(rc, rv, m, mfc="none", label=label)
+            title.append("%s: RMS %.4f U, max %.4f U" % (label, rms, max(dev) if dev else float("nan")))
         if vertical:
-            ax.plot(rv, rc, "ko", mfc="none", label="Ghia et al. 1982")
             ax.set_xlabel("u"); ax.set_ylabel("y")
         else:
-            ax.plot(rc, rv, "ko", mfc="none", label="Ghia et al. 1982")
             ax.set_xlabel("x"); ax.set_ylabel("v")
-        ax.set_title("%s\nRMS %.4f U, max %.4f U" % (name, rms, max(dev) if dev else float("nan")))
+        ax.set_title("\n".join(title), fontsize=9)
         ax.grid(alpha=0.3)
         ax.legend()
     fig.tight_layout()

@@ -89,11 +89,12 @@ template <int D> std::vector<LineDeviation> LineSampler<D>::compare(const Partic
     const Eigen::VectorXd v = sample(cloud, l, pts);
     LineDeviation dev{l.name};
     std::ofstream out(case_.path("postProcessing/" + l.name + "_vs_reference.csv"));
-    out << std::setprecision(8) << "coordinate,value,reference,deviation_over_scale\n";
+    const std::string source = fs::path(l.referenceFile).stem().string(); // which data set, e.g. for plot labels
+    out << std::setprecision(8) << "source,coordinate,value,reference,deviation_over_scale\n";
     double s2 = 0;
     for (size_t k = 0; k < ref.size(); ++k) {
       const double r = ref[k].second * l.valueScale, e = (v[Index(k)] - r) / scale;
-      out << ref[k].first * l.coordinateScale << ',' << v[Index(k)] << ',' << r << ',' << e << '\n';
+      out << source << ',' << ref[k].first * l.coordinateScale << ',' << v[Index(k)] << ',' << r << ',' << e << '\n';
       s2 += e * e;
       dev.max = std::max(dev.max, std::abs(e));
     }
