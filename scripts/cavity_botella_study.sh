@@ -1,27 +1,31 @@
 #!/usr/bin/env bash
 # cavity_botella_study.sh: the Re = 1000 cavity (cases/lidDrivenCavityRe1000's settings) at N particles per side,
-# with the singular lid (`lid`) or the regularised one (`regularisedLid`, U = 16 x^2 (1 - x)^2), its centrelines
+# with the singular lid (`lid`), the same with the wall blocks above the side walls at rest instead of moving with
+# the lid (`cornersAtRest`), or the regularised lid (`regularisedLid`, U = 16 x^2 (1 - x)^2), its centrelines
 # sampled by quadratic MLS and compared with Botella & Peyret (1998) (../shared/reference/botella1998).
 #
-#   scripts/cavity_botella_study.sh singular|regularised N [N ...]
+#   scripts/cavity_botella_study.sh singular|cornersAtRest|regularised N [N ...]
 #
 # Walls are 3 dx thick at every N. Runs go to ${STUDY_DIR:-build/studies}/cavity_<variant>_N<N> on ${THREADS:-2}
 # threads (ENDTIME overrides t = 50); a finished run is reused. scripts/cavity_self_convergence.py compares runs.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-if (($# < 2)); then sed -n 2,10p "$0" >&2; exit 2; fi
+if (($# < 2)); then sed -n 2,11p "$0" >&2; exit 2; fi
 variant=$1
 shift
+overCorners=true # the lid's blocks cover the wall corners above the side walls, or only the fluid's width
 case $variant in
   singular) lid="{type: lid, value: [100, 0]}" ;;
+  cornersAtRest) lid="{type: lid, value: [100, 0]}"; overCorners=false ;;
   regularised) lid="{type: regularisedLid, value: [100, 0], extent: [0, 100]}" ;;
-  *) echo "cavity_botella_study.sh: variant must be singular or regularised, not '$variant'" >&2; exit 2 ;;
+  *) echo "cavity_botella_study.sh: variant must be singular, cornersAtRest or regularised, not '$variant'" >&2; exit 2 ;;
 esac
 study=${STUDY_DIR:-build/studies}
 for n in "$@"; do
   run="$study/cavity_${variant}_N$n"
   if [[ ! -f $run/postProcessing/deviation.md ]]; then
     read -r dx lo hi < <(python3 -c "d = 100 / $n; print(d, -3 * d, 100 + 3 * d)")
+    if $overCorners; then lidLo=$lo lidHi=$hi; else lidLo=0 lidHi=100; fi
     rm -rf "$run"; mkdir -p "$run"
     cp -r cases/lidDrivenCavityRe1000/system cases/lidDrivenCavityRe1000/constant "$run/"
     cp ../shared/reference/botella1998/botella1998_re1000_{u,v}.csv "$run/constant/"
@@ -30,7 +34,7 @@ spacing: $dx
 domain: {min: [0, 0], max: [100, 100]}
 regions:
   - {name: walls, type: box, min: [$lo, $lo], max: [$hi, $hi], marker: wall}
-  - {name: lid, type: box, min: [$lo, 100], max: [$hi, $hi], marker: lid}
+  - {name: lid, type: box, min: [$lidLo, 100], max: [$lidHi, $hi], marker: lid}
   - {name: fluid, type: box, min: [0, 0], max: [100, 100], marker: fluid}
 markers:
   wall: {type: wall, value: [0, 0]}
