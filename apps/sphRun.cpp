@@ -24,6 +24,7 @@
 #include "sph/formats/VtkWriter.hpp"
 #include "sph/plugin/PluginLoader.hpp"
 #include "sph/app/IsphCase.hpp"
+#include "sph/app/CaseLibraries.hpp"
 
 #include <omp.h>
 
@@ -156,20 +157,6 @@ template <int D> int checkOutput(const Case& c) {
   return bad ? 1 : 0;
 }
 
-// Plugin IDs (sphplugin_<ID>.so) available on the search path, for "not found" hints.
-std::vector<std::string> availablePluginIds() {
-  std::set<std::string> ids;
-  for (const auto& d : PluginLoader::searchPath()) {
-    std::error_code ec;
-    if (!fs::is_directory(d, ec)) continue;
-    for (const auto& f : fs::directory_iterator(d, ec)) {
-      const std::string n = f.path().filename().string();
-      if (n.starts_with("sphplugin_") && n.ends_with(".so")) ids.insert(n.substr(10, n.size() - 13));
-    }
-  }
-  return {ids.begin(), ids.end()};
-}
-
 std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
@@ -184,22 +171,6 @@ std::vector<std::pair<Located<std::string>, OperatorKind>> namedModels(const Cas
   m.push_back({c.schemes.interpolation, OperatorKind::Interpolation});
   for (const auto& t : c.schemes.operators) m.push_back({t.model, t.kind});
   return m;
-}
-
-// controlDict.libs (called by loadCase before it checks the marker types, so plugin boundary conditions count).
-void loadCaseLibraries(PluginLoader& loader, const std::vector<Located<std::string>>& libs, std::vector<UserError>& errors) {
-  for (const auto& lib : libs) {
-    try {
-      loader.load(lib.value);
-    } catch (const UserError& e) {
-      std::string hint = e.hint();
-      if (e.message().find("not found") != std::string::npos) {
-        const auto ids = availablePluginIds();
-        hint += (hint.empty() ? "" : "; ") + std::string("available plugin ids: ") + (ids.empty() ? "(none)" : join(ids));
-      }
-      errors.emplace_back(lib.where, e.message(), hint);
-    }
-  }
 }
 
 // Whatever else the named models need; then every name checked with its kind.
@@ -222,7 +193,6 @@ void loadCasePlugins(const Case& c, PluginLoader& loader, const Registry& regist
   }
 }
 
-const char* applicationName(Application a) { return a == Application::Isph ? "isph" : "operators"; }
 
 void logModules(const Case& c, const PluginLoader& loader, const Registry& registry, std::ostream& log) {
   log << "plugins loaded:" << (loader.loaded().empty() ? " (none)" : "") << "\n";
@@ -330,9 +300,8 @@ int run(const Options& o) {
   if (o.caseDir.empty()) throw UserError("no case directory given", "usage: sphRun -case DIR; see sphRun --help");
 
   std::cout << "sphRun " << SPH_VERSION_STRING << ": case " << o.caseDir << "\n";
-  Case c = loadCase(o.caseDir, [&](const std::vector<Located<std::string>>& libs, std::vector<UserError>& errors) {
-    loadCaseLibraries(loader, libs, errors);
-  });
+  // controlDict.libs are loaded before the marker types are checked, so plugin boundary conditions count
+  Case c = loadCase(o.caseDir, caseLibraryLoader(loader));
   if (o.endTime >= 0) {
     if (o.endTime < c.control.startTime)
       throw UserError("option -endTime " + std::to_string(o.endTime) + " is before startTime " + std::to_string(c.control.startTime));
@@ -345,13 +314,13 @@ int run(const Options& o) {
   if (errors.empty() && c.control.application == Application::Operators) checkOperatorPipeline(c, registry, errors);
   if (!errors.empty()) throw UserErrors(std::move(errors));
 
-  std::cout << "application: " << applicationName(c.control.application) << ", " << c.dimension() << "D\n";
+  std::cout << "application: " << applicationTable().nameOf(c.control.application) << ", " << c.dimension() << "D\n";
   logModules(c, loader, registry, std::cout);
 
   if (o.validate) {
     const Index n = c.dimension() == 2 ? particleCount<2>(c) : particleCount<3>(c);
     std::cout << "case OK: " << n << " particles (" << c.dimension() << "D, dx = " << c.spacing() << ", h = "
-              << c.smoothingLength() << "), application " << applicationName(c.control.application);
+              << c.smoothingLength() << "), application " << applicationTable().nameOf(c.control.application);
     if (c.control.application == Application::Operators) std::cout << ", " << c.schemes.operators.size() << " operator tasks";
     else std::cout << ", endTime " << c.control.endTime << ", " << c.sample.lines.size() << " sample lines";
     std::cout << ", " << loader.loaded().size() << " plugin libraries\n";
@@ -368,7 +337,7 @@ int run(const Options& o) {
   ro.restart = o.restart;
   ro.forceRestart = o.forceRestart;
   if (o.restart && c.control.application != Application::Isph)
-    throw UserError("option --restart: application " + std::string(applicationName(c.control.application)) +
+    throw UserError("option --restart: application " + applicationTable().nameOf(c.control.application) +
                     " has no checkpoints", "only isph runs can be restarted");
   if (c.control.application == Application::Isph) {
     installStopSignalHandlers(); // only isph polls for a stop; elsewhere SIGINT keeps its default action

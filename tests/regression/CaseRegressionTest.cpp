@@ -8,7 +8,7 @@
 //    damping of the classical projection against the theta projection.
 #include "sph/case/Case.hpp"
 #include "sph/app/IsphCase.hpp"
-#include "sph/plugin/PluginLoader.hpp"
+#include "sph/app/CaseLibraries.hpp"
 
 #include "../support/CaseCopy.hpp"
 #include "../support/CentrelineDeviation.hpp"
@@ -43,20 +43,15 @@ fs::path freshCopy(const std::string& name, const std::string& endTime = "") {
 
 // controlDict.libs through the real loader, as sphRun does (a boundary-condition plugin registers its model when
 // it is loaded; the operator models here are the static ones).
-void loadLibraries(const std::vector<Located<std::string>>& libs, std::vector<UserError>& errors) {
+const LibraryLoader& loadLibraries() {
   static Registry unused; // boundary-condition plugins register no operator models
   static PluginLoader loader(unused);
-  for (const auto& lib : libs) {
-    try {
-      loader.load(lib.value);
-    } catch (const UserError& e) {
-      errors.emplace_back(lib.where, e.message(), e.hint());
-    }
-  }
+  static const LibraryLoader load = caseLibraryLoader(loader);
+  return load;
 }
 
 void runCase(const fs::path& dir) {
-  const Case c = loadCase(dir.string(), loadLibraries);
+  const Case c = loadCase(dir.string(), loadLibraries());
   std::ostringstream log;
   RunOptions o;
   o.progress = false;
@@ -314,7 +309,7 @@ TEST(Regression, NavierSlipPluginGivesTheSlipChannelProfile) {
   // without the library the marker type is refused, at its line
   ASSERT_TRUE(test::replaceOnce(d / "system/controlDict.yaml", "endTime: 6", "endTime: 15"));
   try {
-    loadCase(d.string(), loadLibraries);
+    loadCase(d.string(), loadLibraries());
     FAIL() << "navierSlipWall accepted without its plugin";
   } catch (const UserErrors& e) {
     EXPECT_NE(std::string(e.what()).find("geometry.yaml:7:16: geometry.markers.wall.type: unknown value 'navierSlipWall'"),

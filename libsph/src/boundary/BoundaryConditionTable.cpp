@@ -18,11 +18,7 @@ const bool listed = (table(), true); // in the catalogue from the start (sph/cor
 void addBoundaryCondition(BoundaryConditionEntry entry) {
   Selectable s{entry.info.name, entry.info.description, {}};
   for (const auto& p : entry.info.parameters)
-    s.parameters.push_back({p.name,
-                            (p.components > 0 ? std::to_string(p.components) + " numbers"
-                             : p.components == 0 ? std::string("D numbers")
-                                                 : std::string("1 number in 2D, 3 in 3D")) + ", default 0",
-                            p.description});
+    s.parameters.push_back({p.name, parameterLengthText(p) + ", default 0", p.description});
   table().add(std::move(s), std::move(entry));
 }
 

@@ -273,9 +273,8 @@ Schema geometrySchema(int dim) {
       for (const auto* f : boundaryConditions())
         for (const auto& q : f->info.parameters)
           if (q.name == p.name) models += (models.empty() ? "" : ", ") + f->info.name;
-      const std::string length = p.components > 0 ? std::to_string(p.components) + " numbers"
-                                 : p.components == 0 ? "D numbers" : "a number in 2D, 3 numbers in 3D";
-      marker.optional(p.name, Spec::any().check(boundaryParameterCheck(p, dim)), models + ": " + p.description + " (" + length + ")");
+      marker.optional(p.name, Spec::any().check(boundaryParameterCheck(p, dim)),
+                      models + ": " + p.description + " (" + parameterLengthText(p) + ")");
     }
   Schema s;
   s.required("spacing", Spec::number().greaterThan(0), "particle spacing dx")

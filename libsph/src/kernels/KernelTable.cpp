@@ -20,10 +20,6 @@ std::vector<std::string> kernelNames() { return kernelTable().names(); }
 
 bool parseKernel(const std::string& s, KernelType& out) { return kernelTable().lookup(s, out); }
 
-std::string kernelName(KernelType t) {
-  for (const auto& e : kernelTable().entries())
-    if (e.payload == t) return e.info.name;
-  throw InternalError("kernel type without a name");
-}
+std::string kernelName(KernelType t) { return kernelTable().nameOf(t); }
 
 } // namespace sph

@@ -3,6 +3,7 @@
 #include "sph/plugin/PluginApi.hpp"
 
 #include <algorithm>
+#include <set>
 #include <cstdlib>
 #include <dlfcn.h>
 #include <filesystem>
@@ -33,6 +34,19 @@ std::vector<std::string> PluginLoader::searchPath() {
   }
   dirs.push_back((fs::path(executableDirectory()) / ".." / "lib" / "sph" / "plugins").lexically_normal().string());
   return dirs;
+}
+
+std::vector<std::string> PluginLoader::availableIds() {
+  std::set<std::string> ids;
+  for (const auto& d : searchPath()) {
+    std::error_code ec;
+    if (!fs::is_directory(d, ec)) continue;
+    for (const auto& f : fs::directory_iterator(d, ec)) {
+      const std::string n = f.path().filename().string();
+      if (n.starts_with("sphplugin_") && n.ends_with(".so")) ids.insert(n.substr(10, n.size() - 13));
+    }
+  }
+  return {ids.begin(), ids.end()};
 }
 
 void PluginLoader::load(const std::string& pathOrId) {

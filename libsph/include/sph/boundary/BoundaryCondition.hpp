@@ -58,6 +58,13 @@ struct BoundaryParameter {
 // The parameter values a marker gives (name -> numbers); absent parameters are zero.
 using BoundaryValues = std::map<std::string, std::vector<double>>;
 
+// How many numbers p takes, as listings and the case reference say it: "2 numbers", "D numbers", ...
+inline std::string parameterLengthText(const BoundaryParameter& p) {
+  return p.components > 0 ? std::to_string(p.components) + (p.components == 1 ? " number" : " numbers")
+         : p.components == 0 ? "D numbers"
+                             : "a number in 2D, 3 numbers in 3D";
+}
+
 // Number of values of parameter p in dimension D.
 inline int parameterLength(const BoundaryParameter& p, int dim) {
   return p.components > 0 ? p.components : p.components == 0 ? dim : (dim == 2 ? 1 : 3);

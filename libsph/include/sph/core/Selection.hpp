@@ -75,6 +75,12 @@ public:
     if (e) out = e->payload;
     return e != nullptr;
   }
+  // The name of the entry whose payload is `payload` (enum-valued tables); an internal error if there is none.
+  const std::string& nameOf(const Payload& payload) const {
+    for (const auto& e : entries_)
+      if (e.payload == payload) return e.info.name;
+    throw InternalError(kind_ + " without a name");
+  }
   const Entry* find(const std::string& name) const {
     for (const auto& e : entries_)
       if (e.info.name == name) return &e;

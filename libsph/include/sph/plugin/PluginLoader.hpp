@@ -19,6 +19,8 @@ public:
   explicit PluginLoader(Registry& r = Registry::global()) : registry_(r) {}
 
   static std::vector<std::string> searchPath();
+  // Plugin IDs (sphplugin_<ID>.so) on the search path, sorted, for "not found" hints.
+  static std::vector<std::string> availableIds();
   // Load one plugin, given as a path (contains '/' or ends in .so) or as a plugin ID looked up on the path.
   void load(const std::string& pathOrId);
   // Load every sphplugin_*.so found on the search path (skipping ones already loaded or refused); throws the
