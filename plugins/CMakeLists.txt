@@ -13,6 +13,7 @@ sph_add_plugin(Sum2 laplacian/sum2/Sum2.cpp)
 sph_add_plugin(PartInverse2 laplacian/part_inverse2/PartInverse2.cpp)
 sph_add_plugin(FullInverse2 laplacian/full_inverse2/FullInverse2.cpp)
 sph_add_plugin(FullInverse2Robust laplacian/full_inverse2_robust/FullInverse2Robust.cpp)
+sph_add_plugin(CubicFit laplacian/cubic/CubicFit.cpp)
 sph_add_plugin(NavierSlipWall boundary/navierSlip/NavierSlipWall.cpp NO_STATIC)
 # Generated: one function that registers every in-tree plugin statically (used by tests).
 get_property(ids GLOBAL PROPERTY SPH_STATIC_PLUGINS)

@@ -16,52 +16,26 @@
 // Ill-conditioned rows (fewer than m neighbours, or all of them on a conic: a cloud edge, a near-collinear
 // set) have a nearly singular M. When its reciprocal condition estimate is below 1/conditionLimit the row falls
 // back to the corrected gradient (linear-exact) and is counted as a fallback row.
-#include "sph/core/ReciprocalCondition.hpp"
 #include "sph/operators/CorrectionMatrix.hpp"
 #include "sph/operators/LocalStencilModel.hpp"
+#include "sph/operators/TaylorFit.hpp"
 #include "sph/plugin/PluginApi.hpp"
 
 namespace {
 
 template <int D> class QuadraticGradient final : public sph::LocalStencilModel<D, QuadraticGradient<D>> {
-  static constexpr int m = D + D * (D + 1) / 2;
-  using VecM = Eigen::Matrix<double, m, 1>;
-  using MatM = Eigen::Matrix<double, m, m>;
+  using Fit = sph::TaylorFit<D, 2>;
 
 public:
   static constexpr sph::OperatorKind kind = sph::OperatorKind::Gradient;
   static constexpr bool addsIdentity = false;
-  struct Workspace {
-    std::vector<VecM> basis;
-  };
+  using Workspace = Fit;
   explicit QuadraticGradient(const sph::ParameterSet& p) : minRcond_(1.0 / p.at("conditionLimit")) {}
 
-  void row(sph::Index i, const sph::ParticleCloud<D>& c, const sph::NeighbourList<D>& nl, Workspace& ws,
+  void row(sph::Index i, const sph::ParticleCloud<D>& c, const sph::NeighbourList<D>& nl, Workspace& fit,
            sph::StencilRow& out, sph::RowReport& rep) const {
-    const double invH = 1.0 / nl.h; // a multiply per pair: the division's latency held up the accumulation
-    const sph::Index count = out.size();
-    ws.basis.resize(size_t(count));
-    MatM M = MatM::Zero();
-    for (sph::Index k = 0; k < count; ++k) {
-      const sph::Index p = nl.begin(i) + k;
-      const sph::Vec<D> d = nl.rij.col(p) * invH;
-      VecM& P = ws.basis[size_t(k)];
-      for (int a = 0; a < D; ++a) P[a] = d[a];
-      for (int a = 0; a < D; ++a) P[D + a] = 0.5 * d[a] * d[a];
-      if constexpr (D == 2) P[4] = d[0] * d[1];
-      if constexpr (D == 3) {
-        P[6] = d[0] * d[1];
-        P[7] = d[1] * d[2];
-        P[8] = d[2] * d[0];
-      }
-      const VecM sP = (c.volume[nl.neighbour[size_t(p)]] * nl.w[p]) * P;
-      for (int a = 0; a < m; ++a) // lower triangle only: M is symmetric
-        for (int b = a; b < m; ++b) M(b, a) += sP[a] * P[b];
-    }
-    for (int a = 0; a < m; ++a)
-      for (int b = a + 1; b < m; ++b) M(a, b) = M(b, a);
-    const MatM inverse = sph::symmetricInverse(M); // Cholesky; exact 1-norm rcond (sph/core/ReciprocalCondition.hpp)
-    const double rcond = count >= m ? sph::reciprocalCondition(M, inverse) : 0.0;
+    fit.fit(i, c, nl);
+    const double rcond = fit.invert();
     rep.condition = rcond > 0 ? 1.0 / rcond : 1e300;
     if (!(rcond >= minRcond_)) {
       rep.illConditioned = rep.fallback = true;
@@ -70,13 +44,7 @@ public:
       return;
     }
     // only the first D rows of M^-1 are needed
-    const Eigen::Matrix<double, D, m> G = inverse.template topRows<D>();
-    for (sph::Index k = 0; k < count; ++k) {
-      const sph::Index p = nl.begin(i) + k;
-      const sph::Vec<D> s = G * ws.basis[size_t(k)];
-      const double scale = c.volume[nl.neighbour[size_t(p)]] * nl.w[p] * invH;
-      for (int d = 0; d < D; ++d) out(d, k) = scale * s[d];
-    }
+    fit.write(Eigen::Matrix<double, D, Fit::size>(fit.inverse().template topRows<D>()), 1.0 / nl.h, out);
   }
 
 private:

@@ -8,6 +8,7 @@
 // (per-thread scratch). The call is static (CRTP): no virtual call per particle or pair. Rows the neighbour list
 // did not search (NeighbourList::searched) are skipped: they stay empty and are not counted.
 #pragma once
+#include "sph/neighbours/SecondRing.hpp"
 #include "sph/operators/Operator.hpp"
 
 #include <chrono>
@@ -31,26 +32,77 @@ struct RowReport {
   bool illConditioned = false; // condition estimate above the model's threshold
   bool fallback = false;       // row finally built by a lower-order fallback
   double condition = 0;
+  int rowModel = 0;            // which of the model's rowModelNames() built the row
 };
 
 template <int D, class Model> class LocalStencilModel : public Operator<D> {
 public:
+  // A model that builds its rows in more than one way (a composite) names the ways here; the stencil then records
+  // which one built each row (Stencil::rowModel). One way: nothing is recorded.
+  static std::vector<std::string> rowModelNames() { return {}; }
+
+  // A model that needs more neighbours than the list holds in some rows sets widensRows and provides
+  //   bool widens(Index i, const ParticleCloud<D>&, const NeighbourList<D>&) const;   which rows,
+  //   double wideRadius(const NeighbourList<D>&) const;                                 how far (<= 2 nl.radius),
+  //   void wideRow(Index i, const ParticleCloud<D>&, const NeighbourList<D>&, const std::vector<PairCandidate<D>>&,
+  //                Workspace&, StencilRow&, RowReport&) const;                          how to fill such a row.
+  // Those rows span i's neighbours and their neighbours within wideRadius (sph/neighbours/SecondRing.hpp), and
+  // the stencil owns its pattern; the other rows keep the list's pairs.
+  static constexpr bool widensRows = false;
+
   Stencil build(const ParticleCloud<D>& cloud, const NeighbourList<D>& nl) const override {
     const auto t0 = std::chrono::steady_clock::now();
-    Stencil s(nl, componentNames(Model::kind, D), Model::addsIdentity);
+    const Model& self = static_cast<const Model&>(*this);
     const Index n = nl.size();
+    Stencil s;
+    std::vector<std::vector<PairCandidate<D>>> wide;
+    if constexpr (Model::widensRows) {
+      wide.resize(size_t(n));
+      const double radius = self.wideRadius(nl);
+#pragma omp parallel
+      {
+        std::vector<int> seen(size_t(n), -1);
+#pragma omp for schedule(dynamic, 512)
+        for (Index i = 0; i < n; ++i)
+          if (nl.searched(i) && self.widens(i, cloud, nl)) secondRing<D>(i, nl, radius, seen, wide[size_t(i)]);
+      }
+      auto pattern = std::make_shared<StencilPattern>();
+      pattern->offset.assign(size_t(n) + 1, 0);
+      for (Index i = 0; i < n; ++i)
+        pattern->offset[size_t(i) + 1] = pattern->offset[size_t(i)] + (wide[size_t(i)].empty() ? nl.count(i) : Index(wide[size_t(i)].size()));
+      pattern->neighbour.resize(size_t(pattern->offset.back()));
+#pragma omp parallel for schedule(static)
+      for (Index i = 0; i < n; ++i) {
+        int* out = pattern->neighbour.data() + pattern->offset[size_t(i)];
+        if (wide[size_t(i)].empty())
+          std::copy(nl.neighbour.begin() + nl.begin(i), nl.neighbour.begin() + nl.end(i), out);
+        else
+          for (const auto& c : wide[size_t(i)]) *out++ = c.j;
+      }
+      s = Stencil(std::move(pattern), componentNames(Model::kind, D), Model::addsIdentity);
+    } else {
+      s = Stencil(nl, componentNames(Model::kind, D), Model::addsIdentity);
+    }
+    s.rowModelNames = Model::rowModelNames();
+    const bool record = !s.rowModelNames.empty();
+    if (record) s.rowModel.assign(size_t(n), 0);
     Index ill = 0, fb = 0;
     double cmax = 0;
-    const Model& self = static_cast<const Model&>(*this);
 #pragma omp parallel reduction(+ : ill, fb) reduction(max : cmax)
     {
       typename Model::Workspace ws;
 #pragma omp for schedule(dynamic, 512)
       for (Index i = 0; i < n; ++i) {
         if (!nl.searched(i)) continue; // a row the caller does not need: all weights stay zero
-        StencilRow row(s, nl.begin(i), nl.count(i));
+        StencilRow row(s, s.begin(i), s.end(i) - s.begin(i));
         RowReport rep;
-        self.row(i, cloud, nl, ws, row, rep);
+        if constexpr (Model::widensRows) {
+          if (!wide[size_t(i)].empty()) self.wideRow(i, cloud, nl, wide[size_t(i)], ws, row, rep);
+          else self.row(i, cloud, nl, ws, row, rep);
+        } else {
+          self.row(i, cloud, nl, ws, row, rep);
+        }
+        if (record) s.rowModel[size_t(i)] = static_cast<unsigned char>(rep.rowModel);
         ill += rep.illConditioned;
         fb += rep.fallback;
         cmax = std::max(cmax, rep.condition);

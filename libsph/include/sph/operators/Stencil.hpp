@@ -5,15 +5,23 @@
 //                  (+1 with addsIdentity), so an implicit solve uses exactly the explicit discretisation.
 //
 // Weights are stored component-major (a[c * nPairs + p]) over the CSR pattern of the NeighbourList the stencil
-// was built on; that list must outlive the stencil.
+// was built on, which must outlive the stencil, or over a pattern of its own (StencilPattern: a model that widens
+// some rows beyond the list, LocalStencilModel::widensRows). Rows are sorted by neighbour index either way.
 #pragma once
 #include "sph/neighbours/NeighbourList.hpp"
 
 #include <Eigen/Sparse>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace sph {
+
+// A CSR pattern a stencil owns (shared between its copies): offset per row (N + 1), neighbour per pair.
+struct StencilPattern {
+  std::vector<Index> offset;
+  std::vector<int> neighbour;
+};
 
 struct StencilStats {
   double secondsBuild = 0;
@@ -29,6 +37,10 @@ public:
   Stencil(const NeighbourList<D>& nl, std::vector<std::string> components, bool addsIdentity = false)
       : components(std::move(components)), addsIdentity(addsIdentity), offset_(&nl.offset), neighbour_(&nl.neighbour),
         nPairs_(nl.pairCount()), a(size_t(nl.pairCount()) * this->components.size(), 0.0) {}
+  Stencil(std::shared_ptr<const StencilPattern> pattern, std::vector<std::string> components, bool addsIdentity = false)
+      : components(std::move(components)), addsIdentity(addsIdentity), pattern_(std::move(pattern)),
+        offset_(&pattern_->offset), neighbour_(&pattern_->neighbour), nPairs_(pattern_->offset.back()),
+        a(size_t(nPairs_) * this->components.size(), 0.0) {}
 
   Index rows() const { return offset_ ? Index(offset_->size()) - 1 : 0; }
   Index pairs() const { return nPairs_; }
@@ -57,8 +69,13 @@ public:
   std::vector<std::string> components;
   bool addsIdentity = false;
   StencilStats stats;
+  // Composite models (LocalStencilModel::rowModelNames): the name of each way a row can be built, and per row the
+  // index of the one that built it. Both empty for a model with one way.
+  std::vector<std::string> rowModelNames;
+  std::vector<unsigned char> rowModel;
 
 private:
+  std::shared_ptr<const StencilPattern> pattern_; // null when the pattern is the neighbour list's
   const std::vector<Index>* offset_ = nullptr;
   const std::vector<int>* neighbour_ = nullptr;
   Index nPairs_ = 0;

@@ -39,7 +39,9 @@ public:
     }
   }
 
-  void row(Index i, const ParticleCloud<D>& cloud, const NeighbourList<D>& nl, Workspace& s, StencilRow& out,
+  // Row: sph::StencilRow, or any (component, pair) view of the list row's pairs with operator()(c, k).
+  template <class Row>
+  void row(Index i, const ParticleCloud<D>& cloud, const NeighbourList<D>& nl, Workspace& s, Row& out,
            RowReport& rep) const {
     if (nl.count(i) == 0) {
       rep.fallback = true;

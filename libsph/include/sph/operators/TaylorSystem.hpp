@@ -56,8 +56,8 @@ template <int D> struct TaylorSystem {
   }
   template <class TM, class WV> MatM system(const TM& T, const WV& W) const { return system(T, W, p); }
   // Write a_ik for coefficient vector gamma into component `comp` of the row.
-  template <class TM>
-  void writeStencil(const TM& T, const Col& W, const VecM& gamma, StencilRow& out, int comp) const {
+  template <class TM, class Row>
+  void writeStencil(const TM& T, const Col& W, const VecM& gamma, Row& out, int comp) const {
     if (scratch.size() < size_t(n)) scratch.resize(size_t(2 * n));
     Col t(scratch.data(), n);
     Vec<D> s = Vec<D>::Zero();
