@@ -5,9 +5,13 @@
 //             [--points FILE] [--plugin LIB] [--model NAME]
 // Writes DIR/convergence.csv (model,quantity,dim,n,dx,eps,seed,region,rmse,max_abs_err,seconds_build,
 // seconds_apply,mean_neighbours), DIR/conditioning.csv, and, unless --no-plots, the PNG figures and
-// DIR/summary.md via scripts/plot_convergence.py. With --points, evaluates on the given cloud and writes
-// DIR/points.csv with per-particle values and errors.
+// DIR/summary.md via scripts/plot_convergence.py. With --points, evaluates on the given cloud, prints the RMSE and
+// max error per model, quantity and region (all; interior and edge by the distance to the cloud's edge; the rows
+// each way of a composite model built), and writes them to DIR/points_summary.csv and the per-particle values and
+// errors to DIR/points.csv. --field replaces the sine field by any expression.
 #include "sph/verify/AccuracyStudy.hpp"
+#include "sph/core/Expression.hpp"
+#include "sph/verify/CloudEdge.hpp"
 #include "sph/plugin/PluginLoader.hpp"
 
 #include <filesystem>
@@ -57,13 +61,17 @@ const char* kUsage =
     "  --out verify          output directory\n"
     "  --threads N           OpenMP threads (default: all)\n"
     "  --points FILE         evaluate on a CSV cloud (header x,y[,z][,volume]) instead of lattices\n"
+    "  --field EXPR          the field to differentiate, a muparser expression in x, y, z\n"
+    "                        (default sin(pi*x)*sin(pi*y)[*sin(pi*z)]; exact derivatives by 6th-order differences)\n"
+    "  --edge-distance D     --points: the interior region lies at least D from the cloud's edge\n"
+    "                        (default 3 support radii; the edge: particles of support fullness < 0.65)\n"
     "  --plugin LIB          load an out-of-tree plugin library (path)\n"
     "  --model NAME          shorthand for --models NAME\n"
     "  --param NAME=VALUE    model parameter (repeatable), e.g. conditionLimit=1e4\n"
     "  --no-plots            skip the PNG figures and summary\n";
 
 int runPoints(const std::string& file, const std::vector<const ModelEntry*>& models, const StudyCase& base,
-              const fs::path& out);
+              const std::string& fieldExpression, double edgeDistance, const fs::path& out);
 
 } // namespace
 
@@ -74,7 +82,8 @@ int main(int argc, char** argv) {
                                            {"--dim", "2"},       {"--mode", "truncated"}, {"--out", "verify"}};
     std::vector<std::string> plugins;
     bool plots = true;
-    std::string points;
+    std::string points, fieldExpression;
+    double edgeDistance = -1;
     ParameterSet params;
     for (int a = 1; a < argc; ++a) {
       const std::string k = argv[a];
@@ -85,6 +94,11 @@ int main(int argc, char** argv) {
       if (k == "--plugin") plugins.push_back(v);
       else if (k == "--model") opt["--models"] = v;
       else if (k == "--points") points = v;
+      else if (k == "--field") fieldExpression = v;
+      else if (k == "--edge-distance") {
+        edgeDistance = parseNumbers<double>(k, v).at(0);
+        if (!(edgeDistance >= 0)) throw UserError("--edge-distance must be >= 0");
+      }
       else if (k == "--param") {
         const auto eq = v.find('=');
         if (eq == std::string::npos) throw UserError("--param expects name=value, got '" + v + "'");
@@ -120,9 +134,17 @@ int main(int argc, char** argv) {
     if (!(base.hOverDx > 0)) throw UserError("--hdx must be positive");
     if (opt["--mode"] != "truncated" && opt["--mode"] != "padded") throw UserError("unknown --mode '" + opt["--mode"] + "'", "valid: truncated, padded");
     base.padded = opt["--mode"] == "padded";
+    if (!fieldExpression.empty()) {
+      const std::string error = Expression::error(fieldExpression);
+      if (!error.empty()) throw UserError("--field '" + fieldExpression + "': " + error);
+    }
+    if (edgeDistance >= 0 && points.empty()) throw UserError("--edge-distance applies to --points only");
     const fs::path out = opt["--out"];
     fs::create_directories(out);
-    if (!points.empty()) return runPoints(points, models, base, out);
+    if (!points.empty()) return runPoints(points, models, base, fieldExpression, edgeDistance, out);
+    // the difference step of an expression field: 2e-3 of the extent of [0,2]^D
+    const auto field = fieldExpression.empty() ? nullptr : expressionField(fieldExpression, 4e-3 * std::sqrt(double(base.dim)));
+    base.field = field.get();
 
     const auto ns = parseNumbers<Index>("--n", opt["--n"]);
     const auto epss = parseNumbers<double>("--eps", opt["--eps"]);
@@ -132,7 +154,7 @@ int main(int argc, char** argv) {
 
     std::ofstream csv(out / "convergence.csv"), cond(out / "conditioning.csv");
     csv << "model,quantity,dim,n,dx,eps,seed,region,rmse,max_abs_err,seconds_build,seconds_apply,mean_neighbours\n";
-    cond << "model,dim,n,eps,seed,particles,ill_conditioned,fallback_rows,seconds_neighbours\n";
+    cond << "model,dim,n,eps,seed,particles,ill_conditioned,fallback_rows,seconds_neighbours,row_models\n";
     csv << std::setprecision(6);
     const size_t total = models.size() * ns.size() * epss.size() * seeds.size();
     size_t done = 0;
@@ -158,7 +180,8 @@ int main(int argc, char** argv) {
               }
             }
             cond << m->info.name << ',' << c.dim << ',' << n << ',' << eps << ',' << seed << ',' << r.particles << ','
-                 << r.illConditioned << ',' << r.fallbackRows << ',' << r.secondsNeighbours << '\n';
+                 << r.illConditioned << ',' << r.fallbackRows << ',' << r.secondsNeighbours << ','
+                 << describeRowModels(r.rowModels) << '\n';
             csv.flush();
             ++done;
             std::cerr << "\r[" << done << "/" << total << "] " << std::left << std::setw(28) << m->info.name << " n=" << n
@@ -225,37 +248,84 @@ template <int D> ParticleCloud<D> readPointsCsv(const std::string& file) {
   return c;
 }
 
+// Squared-error sums of one region.
+struct RegionError {
+  double sum2 = 0, max = 0;
+  Index count = 0;
+  void add(double e) {
+    sum2 += e * e;
+    max = std::max(max, std::abs(e));
+    ++count;
+  }
+  double rmse() const { return count ? std::sqrt(sum2 / double(count)) : std::nan(""); }
+};
+
 template <int D>
-int pointsImpl(const std::string& file, const std::vector<const ModelEntry*>& models, const StudyCase& base, const fs::path& out) {
+int pointsImpl(const std::string& file, const std::vector<const ModelEntry*>& models, const StudyCase& base,
+               const std::string& fieldExpression, double edgeDistance, const fs::path& out) {
   auto cloud = readPointsCsv<D>(file);
   const double dx = std::pow(cloud.volume.mean(), 1.0 / D);
   Box<D> box;
   auto nl = buildNeighbourList<D>(cloud, box, {base.kernel, base.hOverDx * dx, NeighbourBackend::CellList});
+  Vec<D> lo = Vec<D>::Constant(1e300), hi = Vec<D>::Constant(-1e300);
+  for (Index i = 0; i < cloud.size(); ++i) {
+    lo = lo.cwiseMin(cloud.x(i));
+    hi = hi.cwiseMax(cloud.x(i));
+  }
+  const auto field = fieldExpression.empty() ? sineField() : expressionField(fieldExpression, 2e-3 * (hi - lo).norm());
+  const std::vector<double> distance = edgeDistances<D>(cloud, nl);
+  const double interiorFrom = edgeDistance >= 0 ? edgeDistance : 3.0 * nl.radius;
+  Index interior = 0;
+  for (double d : distance) interior += d >= interiorFrom;
+
   Eigen::VectorXd phi(cloud.size());
-  for (Index i = 0; i < cloud.size(); ++i) phi[i] = studyFieldExact("value", cloud.x(i));
-  std::ofstream csv(out / "points.csv");
-  csv << std::setprecision(10) << (D == 2 ? "x,y" : "x,y,z") << ",model,quantity,value,exact,error\n";
+  for (Index i = 0; i < cloud.size(); ++i) phi[i] = field->value(cloud.x(i));
+  std::ofstream csv(out / "points.csv"), summary(out / "points_summary.csv");
+  csv << std::setprecision(10) << (D == 2 ? "x,y" : "x,y,z") << ",edge_distance,model,quantity,value,exact,error,row_model\n";
+  summary << std::setprecision(6) << "model,quantity,region,particles,rmse,max_abs_err\n";
+  std::cout << "sphVerify --points " << file << ": " << cloud.size() << " particles, " << D << "D, h = " << nl.h
+            << ", field " << field->describe() << "\n  interior: at least " << interiorFrom << " from the edge ("
+            << interior << " particles); edge: the other " << cloud.size() - interior << "\n"
+            << std::left << std::setw(30) << "  model" << std::setw(11) << "quantity" << std::setw(22) << "region"
+            << std::right << std::setw(10) << "particles" << std::setw(13) << "rmse" << std::setw(13) << "max" << "\n";
   for (auto* m : models) {
-    auto s = Registry::global().make<D>(m->info.name, m->info.kind)->build(cloud, nl);
+    const auto s = Registry::global().make<D>(m->info.name, m->info.kind, parametersFor(*m, base.parameters))->build(cloud, nl);
     const auto q = studyQuantities(m->info.kind, D);
-    double worst = 0;
     for (int k = 0; k < s.componentCount(); ++k) {
       const auto v = s.apply(k, phi);
+      std::vector<std::pair<std::string, RegionError>> regions{{"all", {}}, {"interior", {}}, {"edge", {}}};
+      for (const auto& name : s.rowModelNames) regions.push_back({"rows " + name, {}});
       for (Index i = 0; i < cloud.size(); ++i) {
-        const double ex = studyFieldExact(q[size_t(k)], cloud.x(i));
+        const double ex = field->exact(q[size_t(k)], cloud.x(i)), e = v[i] - ex;
+        const std::string rowModel = s.rowModel.empty() ? m->info.name : s.rowModelNames[s.rowModel[size_t(i)]];
+        regions[0].second.add(e);
+        regions[distance[size_t(i)] >= interiorFrom ? 1 : 2].second.add(e);
+        if (!s.rowModel.empty()) regions[3 + s.rowModel[size_t(i)]].second.add(e);
         for (int d = 0; d < D; ++d) csv << cloud.position(i, d) << ',';
-        csv << m->info.name << ',' << q[size_t(k)] << ',' << v[i] << ',' << ex << ',' << v[i] - ex << '\n';
-        worst = std::max(worst, std::abs(v[i] - ex));
+        csv << distance[size_t(i)] << ',' << m->info.name << ',' << q[size_t(k)] << ',' << v[i] << ',' << ex << ',' << e
+            << ',' << rowModel << '\n';
+      }
+      for (const auto& [region, r] : regions) {
+        if (r.count == 0 && region != "interior") continue;
+        summary << m->info.name << ',' << q[size_t(k)] << ',' << region << ',' << r.count << ',' << r.rmse() << ','
+                << r.max << '\n';
+        std::cout << "  " << std::left << std::setw(28) << m->info.name << std::setw(11) << q[size_t(k)] << std::setw(22)
+                  << region << std::right << std::setw(10) << r.count << std::setw(13) << std::setprecision(4) << r.rmse()
+                  << std::setw(13) << r.max << "\n";
       }
     }
-    std::cerr << m->info.name << ": max |error| " << worst << ", ill-conditioned rows " << s.stats.illConditioned << "\n";
+    if (s.stats.illConditioned || s.stats.fallbackRows)
+      std::cout << "  " << m->info.name << ": " << s.stats.illConditioned << " ill-conditioned rows, " << s.stats.fallbackRows
+                << " built by a fallback\n";
   }
-  std::cerr << "wrote " << (out / "points.csv").string() << "\n";
+  std::cout << "wrote " << (out / "points_summary.csv").string() << " and " << (out / "points.csv").string() << "\n";
   return 0;
 }
 
-int runPoints(const std::string& file, const std::vector<const ModelEntry*>& models, const StudyCase& base, const fs::path& out) {
-  return base.dim == 2 ? pointsImpl<2>(file, models, base, out) : pointsImpl<3>(file, models, base, out);
+int runPoints(const std::string& file, const std::vector<const ModelEntry*>& models, const StudyCase& base,
+              const std::string& fieldExpression, double edgeDistance, const fs::path& out) {
+  return base.dim == 2 ? pointsImpl<2>(file, models, base, fieldExpression, edgeDistance, out)
+                       : pointsImpl<3>(file, models, base, fieldExpression, edgeDistance, out);
 }
 
 } // namespace

@@ -1,11 +1,12 @@
 // Case: schemas of the case files, cross-key/cross-file checks, extraction into typed settings, the
-// resolved-configuration writer and muparser field expressions.
+// resolved-configuration writer and field expressions (sph/core/Expression.hpp).
 //
 // To add a key: add it to the file's schema function below (type, default, description), then read it in
 // the matching extract function. system/solver.yaml has no schema here: its keys are declared by the solver parts
 // that read them (sph/core/Parameters.hpp) and its schema is made from those declarations.
 #include "sph/core/Names.hpp"
 #include "sph/case/Case.hpp"
+#include "sph/core/Expression.hpp"
 
 #include "sph/boundary/BoundaryConditionTable.hpp"
 
@@ -13,7 +14,6 @@
 #include "sph/formats/ParameterSchema.hpp"
 #include "sph/formats/YamlSchema.hpp"
 
-#include <muParser.h>
 
 #include <algorithm>
 #include <cmath>
@@ -69,34 +69,6 @@ template <class E> E enumIndex(const std::vector<std::string>& names, const std:
 }
 
 // ---- expressions ------------------------------------------------------------------------------------------
-
-// A compiled muparser expression over x, y, z, t (not copyable: the parser holds pointers to the members).
-class CompiledExpression {
-public:
-  explicit CompiledExpression(const std::string& expression) {
-    parser_.DefineVar("x", &x_);
-    parser_.DefineVar("y", &y_);
-    parser_.DefineVar("z", &z_);
-    parser_.DefineVar("t", &t_);
-    parser_.DefineConst("pi", std::numbers::pi);
-    parser_.DefineConst("e", std::numbers::e);
-    parser_.SetExpr(expression);
-    parser_.Eval(); // muparser parses lazily: force syntax errors now
-  }
-  CompiledExpression(const CompiledExpression&) = delete;
-  CompiledExpression& operator=(const CompiledExpression&) = delete;
-  double operator()(double x, double y, double z, double t) {
-    x_ = x;
-    y_ = y;
-    z_ = z;
-    t_ = t;
-    return parser_.Eval();
-  }
-
-private:
-  mu::Parser parser_;
-  double x_ = 0, y_ = 0, z_ = 0, t_ = 0;
-};
 
 // Checks that a value is one expression (scalar field) or a list of `dim` expressions (vector field);
 // dim 0 = dimension unknown (2 or 3 accepted).
@@ -920,29 +892,20 @@ std::string writeResolvedConfig(const Case& c, const std::string& path) {
 
 // ---- expressions ------------------------------------------------------------------------------------------
 
-std::string expressionError(const std::string& expression) {
-  try {
-    CompiledExpression e(expression);
-    return {};
-  } catch (const mu::Parser::exception_type& e) {
-    return e.GetMsg();
-  }
-}
+std::string expressionError(const std::string& expression) { return Expression::error(expression); }
 
 template <int D>
 Eigen::VectorXd evaluateExpression(const std::string& expression, const ParticleCloud<D>& cloud, double t,
                                    const ErrorLocation& where) {
-  try {
-    CompiledExpression e(expression);
-    Eigen::VectorXd v(cloud.size());
-    for (Index i = 0; i < cloud.size(); ++i) {
-      const Vec<D> x = cloud.x(i);
-      v[i] = e(x[0], x[1], D == 3 ? x[D - 1] : 0.0, t);
-    }
-    return v;
-  } catch (const mu::Parser::exception_type& e) {
-    throw UserError(where, "cannot parse expression: " + e.GetMsg());
+  const std::string error = Expression::error(expression);
+  if (!error.empty()) throw UserError(where, "cannot parse expression: " + error);
+  Expression e(expression);
+  Eigen::VectorXd v(cloud.size());
+  for (Index i = 0; i < cloud.size(); ++i) {
+    const Vec<D> x = cloud.x(i);
+    v[i] = e(x[0], x[1], D == 3 ? x[D - 1] : 0.0, t);
   }
+  return v;
 }
 
 template <int D> void evaluateField(const FieldExpression& field, ParticleCloud<D>& cloud, double t) {

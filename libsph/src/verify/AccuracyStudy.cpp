@@ -28,19 +28,17 @@ template <int D> StudyResult run(const Registry& reg, const ModelEntry& model, c
   res.secondsNeighbours = since(t0);
   res.meanNeighbours = nl.meanNeighbours();
 
-  ParameterSet params;
-  for (const auto& [k, v] : c.parameters)
-    for (const auto& d : model.info.parameters)
-      if (d.name == k) params[k] = v;
-  auto op = reg.make<D>(model.info.name, model.info.kind, params);
+  auto op = reg.make<D>(model.info.name, model.info.kind, parametersFor(model, c.parameters));
   t0 = clk::now();
   Stencil s = op->build(cloud, nl);
   res.secondsBuild = since(t0);
   res.illConditioned = s.stats.illConditioned;
   res.fallbackRows = s.stats.fallbackRows;
 
+  const auto sine = sineField();
+  const StudyField& field = c.field ? *c.field : *sine;
   Eigen::VectorXd phi(cloud.size());
-  for (Index i = 0; i < cloud.size(); ++i) phi[i] = studyFieldExact("value", cloud.x(i));
+  for (Index i = 0; i < cloud.size(); ++i) phi[i] = field.value(cloud.x(i));
   std::vector<Eigen::VectorXd> out(size_t(s.componentCount()));
   t0 = clk::now();
   for (int k = 0; k < s.componentCount(); ++k) s.apply(k, phi, out[size_t(k)]);
@@ -54,7 +52,7 @@ template <int D> StudyResult run(const Registry& reg, const ModelEntry& model, c
     for (Index i = 0; i < cloud.size(); ++i) {
       const Vec<D> x = cloud.x(i);
       if ((x.array() < 0.0).any() || (x.array() > L).any()) continue; // padding: not measured
-      const double err = out[size_t(k)][i] - studyFieldExact(e.quantity, x);
+      const double err = out[size_t(k)][i] - field.exact(e.quantity, x);
       sa += err * err;
       e.maxAll = std::max(e.maxAll, std::abs(err));
       ++na;
@@ -70,6 +68,11 @@ template <int D> StudyResult run(const Registry& reg, const ModelEntry& model, c
     res.measured = na;
     res.interior = ni;
     res.errors.push_back(e);
+  }
+  for (size_t m = 0; m < s.rowModelNames.size(); ++m) res.rowModels.emplace_back(s.rowModelNames[m], 0);
+  for (Index i = 0; i < cloud.size() && !s.rowModel.empty(); ++i) {
+    const Vec<D> x = cloud.x(i);
+    if ((x.array() >= 0.0).all() && (x.array() <= L).all()) ++res.rowModels[s.rowModel[size_t(i)]].second;
   }
   return res;
 }
@@ -104,6 +107,20 @@ double studyFieldExact(const std::string& q, const Eigen::VectorXd& x) {
   for (int d = 0; d < D; ++d)
     if (d != a && d != b) v *= s(d);
   return v;
+}
+
+ParameterSet parametersFor(const ModelEntry& model, const ParameterSet& given) {
+  ParameterSet params;
+  for (const auto& [k, v] : given)
+    for (const auto& d : model.info.parameters)
+      if (d.name == k) params[k] = v;
+  return params;
+}
+
+std::string describeRowModels(const std::vector<std::pair<std::string, Index>>& rowModels) {
+  std::string s;
+  for (const auto& [name, count] : rowModels) s += (s.empty() ? "" : ";") + name + "=" + std::to_string(count);
+  return s;
 }
 
 StudyResult runStudy(const Registry& reg, const ModelEntry& model, const StudyCase& c) {

@@ -115,8 +115,8 @@ public:
     std::vector<sph::ParameterInfo> p = SecondOrder::parameters();
     p.push_back({"cubicConditionLimit", "condition estimate of the cubic fit (Cholesky pivot ratio squared) above which FULL_INVERSE2 builds the row",
                  1e10, 1.0, 1e300});
-    p.push_back({"edgeThreshold", "support fullness lambda_min(sum V grad w (x) r) below which the fit is widened", 0.65,
-                 0.0, 1e300});
+    p.push_back({"edgeThreshold", "support fullness lambda_min(sum V grad w (x) r) below which the fit is widened",
+                 sph::kEdgeFullness, 0.0, 1e300});
     p.push_back({"fitRadius", "radius of a widened fit, in kernel support radii", 1.5, 1.0, 2.0});
     if (Composite)
       p.push_back({"asymmetryThreshold", "support asymmetry h |sum V grad w| from which a full row uses the cubic fit",

@@ -26,6 +26,10 @@
 
 namespace sph {
 
+// The fullness below which a particle is at an edge: between the edge row (at most 0.62) and the interior (at
+// least 0.71) of the measurements above at eps <= 0.2.
+inline constexpr double kEdgeFullness = 0.65;
+
 template <int D> double supportFullness(Index i, const ParticleCloud<D>& cloud, const NeighbourList<D>& nl) {
   Mat<D> B = Mat<D>::Zero();
   for (Index p = nl.begin(i); p < nl.end(i); ++p)
