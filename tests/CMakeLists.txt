@@ -52,7 +52,7 @@ set_tests_properties(layerCheckRefusesForbiddenIncludes PROPERTIES LABELS unit T
 
 # sphRun end to end (tests/integration/SphRunTest.cpp): runs the built app on case directories and reads its VTK
 # output back with VTK's own reader.
-add_dependencies(integrationTests sphRun)
+add_dependencies(integrationTests sphRun sphVerify)
 target_link_libraries(integrationTests PRIVATE ${VTK_LIBRARIES})
 
 # ISPH regression cases against reference data (tests/regression): Re 100 cavity vs Ghia, Poiseuille, Taylor-Green.

@@ -211,3 +211,32 @@ TEST(Convergence3D, FullInverseSecondOrderOnPaddedLattice) {
   const Series s = study("FULL_INVERSE2", 0.0, 1, 3, {10, 20}, /*padded=*/true, /*interior=*/false);
   EXPECT_TRUE(reachesOrder(s, 1.5)); // measured 1.92
 }
+
+// --- the edge of a cloud: every particle of the truncated cloud ----------------------------------------------
+//
+// All-particle RMSE of the Laplacian (sphVerify --models FULL_INVERSE2,EDGE_CUBIC --n 40,80,160,320 --eps 0,0.2):
+//   eps = 0:   FULL_INVERSE2  0.37 / 0.128 / 0.0455 / 0.0161   rate 1.50 (edge rows one-sided: O(h) there)
+//              EDGE_CUBIC     - / 0.0144 / 0.00359 / 0.000898  rate 2.00
+//   eps = 0.2: FULL_INVERSE2  - / 0.145 / 0.0515 / 0.0247      rate 1.49 / 1.06
+//              EDGE_CUBIC     - / 0.0187 / 0.00473 / 0.00135   rate 1.98 / 1.81
+// GMLS of order 3 (Compadre, the same lattice clouds, figures of the issue "As accurate at the edge as inside"):
+//   eps = 0: 0.0882 / 0.0221 / 0.00552, eps = 0.2: 0.0742 / 0.0186 / 0.00463 at n = 80 / 160 / 320.
+
+TEST(EdgeConvergence, EdgeCubicIsSecondOrderOverAllParticlesAndFullInverseIsNot) {
+  for (double eps : {0.0, kDisorder}) {
+    const Series edge = study("EDGE_CUBIC", eps, 1, 2, kLevels, false, /*interior=*/false);
+    EXPECT_TRUE(reachesOrder(edge, 1.8)) << "eps = " << eps;
+    const Series seed = study("FULL_INVERSE2", eps, 1, 2, kLevels, false, /*interior=*/false);
+    EXPECT_LT(finestRate(seed.rmse.at("laplacian")), 1.6) << "eps = " << eps << "\n" << describe(seed); // negative control
+  }
+}
+
+TEST(EdgeConvergence, EdgeCubicBeatsCubicGmlsOverAllParticles) {
+  const std::vector<Index> levels{80, 160, 320};
+  const std::map<double, std::vector<double>> gmls{{0.0, {0.0882, 0.0221, 0.00552}}, {kDisorder, {0.0742, 0.0186, 0.00463}}};
+  for (const auto& [eps, reference] : gmls) {
+    const Series s = study("EDGE_CUBIC", eps, 1, 2, levels, false, /*interior=*/false);
+    for (size_t k = 0; k < levels.size(); ++k)
+      EXPECT_LE(s.rmse.at("laplacian")[k], reference[k]) << "eps = " << eps << ", n = " << levels[k] << "\n" << describe(s);
+  }
+}

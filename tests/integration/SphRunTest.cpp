@@ -261,3 +261,54 @@ TEST(SphRun, CommandLineErrors) {
   EXPECT_EQ(r.exitCode, 0);
   EXPECT_TRUE(contains(r.out, "system/solver.yaml (optional):")) << r.out;
 }
+
+// A composite model (EDGE_CUBIC) in the operators application writes <output>_rowModel, which way built each row:
+// on a box lattice the outer layer is widened (2), the inside FULL_INVERSE2 (0); the field may be requested.
+TEST(SphRun, CompositeModelWritesWhichWayBuiltEachRow) {
+  const fs::path dir = copyCase(dataCase("base"), "rowModel");
+  writeText(dir / "system" / "schemes.yaml", "operators:\n  - {output: lap, model: EDGE_CUBIC, kind: laplacian, input: f}\n");
+  writeText(dir / "system" / "controlDict.yaml",
+            "application: operators\ndimension: 2\nstartTime: 0\nendTime: 1.0\nwriteInterval: 0.5\nlibs: [CubicFit]\n"
+            "writeFields: [lap, lap_rowModel]\n");
+  const Result r = runCase(dir);
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "field lap_rowModel says which way built each row: 0 FULL_INVERSE2, 1 CUBIC, 2 CUBIC_WIDE")) << r.out;
+  const auto poly = readVtp(dir / "VTK" / "rowModel_000000.vtp");
+  vtkDataArray* m = poly->GetPointData()->GetArray("lap_rowModel");
+  ASSERT_NE(m, nullptr);
+  std::set<int> seen;
+  for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) {
+    double x[3];
+    poly->GetPoint(i, x);
+    const double edge = std::min({x[0], x[1], 1.0 - x[0], 1.0 - x[1]});
+    const int way = int(m->GetComponent(i, 0));
+    seen.insert(way);
+    if (edge < 0.1) EXPECT_EQ(way, 2) << "edge particle " << i;
+  }
+  EXPECT_TRUE(seen.count(0) && seen.count(2));
+}
+
+// The same field from the ISPH solver (laplacianModel): -1 on walls (no row), a way of EDGE_CUBIC on fluid rows.
+TEST(SphRun, IsphWithACompositePpeLaplacianWritesLaplacianModel) {
+  const fs::path dir = copyCase(kSource / "cases" / "lidDrivenCavityRe100", "laplacianModel");
+  std::string schemes = readText(dir / "system" / "schemes.yaml");
+  const auto at = schemes.find("laplacian:");
+  ASSERT_NE(at, std::string::npos);
+  schemes.replace(at, schemes.find('\n', at) - at, "laplacian: EDGE_CUBIC");
+  writeText(dir / "system" / "schemes.yaml", schemes);
+  std::string control = readText(dir / "system" / "controlDict.yaml");
+  control.replace(control.find("writeFields:"), std::string::npos, "writeFields: [velocity, laplacianModel]\n");
+  writeText(dir / "system" / "controlDict.yaml", control);
+  const Result r = runCase(dir, "-endTime 0.02 -threads 1 --no-progress");
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "field laplacianModel (which way built a particle's PPE Laplacian row): -1 none (wall), 0 "
+                              "FULL_INVERSE2, 1 CUBIC, 2 CUBIC_WIDE")) << r.out;
+  const auto poly = readVtp(dir / "VTK" / "laplacianModel_000001.vtp");
+  vtkDataArray* m = poly->GetPointData()->GetArray("laplacianModel");
+  ASSERT_NE(m, nullptr);
+  std::set<int> seen;
+  for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) seen.insert(int(m->GetComponent(i, 0)));
+  EXPECT_TRUE(seen.count(-1)) << "walls";
+  for (int w : seen) EXPECT_TRUE(w >= -1 && w <= 2) << w;
+  EXPECT_GE(seen.size(), 2u);
+}

@@ -198,6 +198,11 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   log << "\n";
   for (const auto* name : {&s.ppeLaplacian, &s.viscousLaplacian, &s.gradient})
     log << "isph: model " << *name << " from " << reg.find(*name).library << "\n";
+  if (const auto ways = solver.ppeLaplacianRowModels(); !ways.empty()) {
+    log << "isph: field " << kLaplacianModelField << " (which way built a particle's PPE Laplacian row): -1 none (wall)";
+    for (size_t k = 0; k < ways.size(); ++k) log << ", " << k << " " << ways[k];
+    log << "\n";
+  }
   if (resumed) log << "isph: continuing at step " << solver.stepCount() << ", t = " << tResume << "\n";
 
   const std::string caseName = fs::path(c.dir).lexically_normal().filename().string().empty()

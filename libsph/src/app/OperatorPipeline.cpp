@@ -38,6 +38,9 @@ ErrorLocation withKey(ErrorLocation w, const std::string& suffix) {
 }
 
 // Output field names of one task (hessian: one per component).
+// The field a composite model's task writes beside its output: which way built each row (Stencil::rowModel).
+std::string rowModelField(const OperatorTask& t) { return t.output.value + "_rowModel"; }
+
 std::vector<std::string> outputNames(const OperatorTask& t, int dim) {
   if (t.kind != OperatorKind::Hessian) return {t.output.value};
   std::vector<std::string> out;
@@ -118,6 +121,13 @@ template <int D> void run(const Case& c, const Registry& registry, const RunOpti
       cloud.scalar(t.output.value) = std::move(out);
     }
     const double tApply = since(t0);
+    if (!s.rowModel.empty()) { // a composite model: which way built each row
+      auto& m = cloud.scalar(rowModelField(t));
+      for (Index i = 0; i < cloud.size(); ++i) m[i] = double(s.rowModel[size_t(i)]);
+      log << "operator " << k << ": field " << rowModelField(t) << " says which way built each row:";
+      for (size_t w = 0; w < s.rowModelNames.size(); ++w) log << (w ? ", " : " ") << w << " " << s.rowModelNames[w];
+      log << "\n";
+    }
     log << "operator " << k << ": " << t.output.value << (t.kind == OperatorKind::Hessian ? "_*" : "") << " = "
         << t.model.value << " " << toString(t.kind) << "(" << t.input.value << "): build " << seconds(tBuild)
         << ", apply " << seconds(tApply) << ", ill-conditioned rows " << s.stats.illConditioned;
@@ -179,9 +189,11 @@ void checkOperatorPipeline(const Case& c, const Registry& registry, std::vector<
     // Model and parameters.
     const size_t before = errors.size();
     checkModelName(registry, t.model, t.kind, errors);
+    bool composite = false;
     if (errors.size() == before) {
       try {
         Registry::resolve(registry.find(t.model.value, t.kind), t.parameters);
+        composite = !registry.make<2>(t.model.value, t.kind, t.parameters)->rowModelNames().empty();
       } catch (const UserError& e) {
         errors.emplace_back(withKey(t.where, ".parameters"), e.message(), e.hint());
       }
@@ -210,6 +222,7 @@ void checkOperatorPipeline(const Case& c, const Registry& registry, std::vector<
         errors.emplace_back(t.output.where, "output '" + n + "' would overwrite the existing field '" + n + "'");
       define(n, outputIsVector(t, vectorIn));
     }
+    if (composite) define(rowModelField(t), false);
   }
   for (size_t i = 0; i < c.control.writeFields.size(); ++i) {
     const std::string& n = c.control.writeFields[i];

@@ -116,6 +116,7 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
   cloud_.vector("velocity");
   cloud_.scalar("pressure");
   if (pv.flag("shifting.enabled")) cloud_.vector("shift");
+  if (!impl_->state.ppeLaplacian->rowModelNames().empty()) cloud_.scalar(kLaplacianModelField);
   impl_->state.pressureGuess = cloud_.scalar("pressure");
   impl_->state.preconditioner = makePressurePreconditioner(pv.choice("ppe.preconditioner"), cloud_.size(), D);
   KrylovSolver krylov = KrylovSolver::Auto;
@@ -138,6 +139,10 @@ template <int D> std::vector<std::string> IsphSolver<D>::activeModules() const {
   if (reorderParticles_) m.push_back("cellOrder");
   for (const auto& [name, module] : impl_->modules) m.push_back(module->describe());
   return m;
+}
+
+template <int D> std::vector<std::string> IsphSolver<D>::ppeLaplacianRowModels() const {
+  return impl_->state.ppeLaplacian->rowModelNames();
 }
 
 template <int D> double IsphSolver<D>::kineticEnergy() const {

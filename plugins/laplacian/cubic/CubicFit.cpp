@@ -53,7 +53,7 @@ public:
   static constexpr bool addsIdentity = false;
   static constexpr bool widensRows = true;
   enum RowModel { kSecondOrder = 0, kCubic = 1, kCubicWide = 2 };
-  static std::vector<std::string> rowModelNames() { return {"FULL_INVERSE2", "CUBIC", "CUBIC_WIDE"}; }
+  static std::vector<std::string> rowModels() { return {"FULL_INVERSE2", "CUBIC", "CUBIC_WIDE"}; }
   struct Workspace {
     typename SecondOrder::Workspace secondOrder;
     Fit fit;

@@ -37,9 +37,10 @@ struct RowReport {
 
 template <int D, class Model> class LocalStencilModel : public Operator<D> {
 public:
-  // A model that builds its rows in more than one way (a composite) names the ways here; the stencil then records
-  // which one built each row (Stencil::rowModel). One way: nothing is recorded.
-  static std::vector<std::string> rowModelNames() { return {}; }
+  // A model that builds its rows in more than one way (a composite) names the ways in a static rowModels(); the
+  // stencil then records which one built each row (Stencil::rowModel). One way: nothing is recorded.
+  static std::vector<std::string> rowModels() { return {}; }
+  std::vector<std::string> rowModelNames() const override { return Model::rowModels(); }
 
   // A model that needs more neighbours than the list holds in some rows sets widensRows and provides
   //   bool widens(Index i, const ParticleCloud<D>&, const NeighbourList<D>&) const;   which rows,
@@ -83,7 +84,7 @@ public:
     } else {
       s = Stencil(nl, componentNames(Model::kind, D), Model::addsIdentity);
     }
-    s.rowModelNames = Model::rowModelNames();
+    s.rowModelNames = Model::rowModels();
     const bool record = !s.rowModelNames.empty();
     if (record) s.rowModel.assign(size_t(n), 0);
     Index ill = 0, fb = 0;

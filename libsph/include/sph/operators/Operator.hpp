@@ -52,6 +52,8 @@ template <int D> class Operator {
 public:
   virtual ~Operator() = default;
   virtual Stencil build(const ParticleCloud<D>& cloud, const NeighbourList<D>& nl) const = 0;
+  // A composite model's ways of building a row (Stencil::rowModelNames); empty for a model with one way.
+  virtual std::vector<std::string> rowModelNames() const { return {}; }
 };
 
 template <int D> using OperatorFactory = std::function<std::unique_ptr<Operator<D>>(const ParameterSet&)>;

@@ -14,7 +14,7 @@
 
 namespace sph {
 
-inline constexpr int kPluginAbiVersion = 1;
+inline constexpr int kPluginAbiVersion = 2; // 2: Operator::rowModelNames()
 
 struct PluginDescriptor {
   int abiVersion;

@@ -43,6 +43,11 @@
 
 namespace sph {
 
+// The output field that says which way of a composite PPE Laplacian (Operator::rowModelNames, e.g. EDGE_CUBIC)
+// built each particle's row: the index into those names, -1 for a particle without a row (a wall). Present only
+// with such a model.
+inline constexpr const char* kLaplacianModelField = "laplacianModel";
+
 // What a scene gives the solver from its case files: the physics, the kernel and models, the time-step limits.
 // The solver's own controls (system/solver.yaml) are declared by the modules that read them, each in its own
 // file (SPH_PARAMETERS, sph/core/Parameters.hpp), and arrive in `parameters`: "ppe.tolerance" (projection),
@@ -123,6 +128,8 @@ public:
   const std::vector<char>& isFluid() const { return isFluid_; }
   // The modules the step runs, in order, as the log shows them: "neighbours", "viscosity(FULL_INVERSE2)", ...
   std::vector<std::string> activeModules() const;
+  // The ways the PPE Laplacian builds a row, as kLaplacianModelField numbers them (empty: one way).
+  std::vector<std::string> ppeLaplacianRowModels() const;
   double kineticEnergy() const;
   // Velocity of every particle with walls holding their no-slip extension (for probes and output).
   const ParticleCloud<D>& cloud() const { return cloud_; }

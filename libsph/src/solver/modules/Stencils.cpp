@@ -16,6 +16,11 @@ public:
     st.viscousLaplacian = sv.sameLaplacian ? &st.ppeLaplacian : &st.ownViscousLaplacian;
     st.gradient = sv.gradient->build(st.cloud, st.neighbours);
     st.info.illConditionedRows = st.ppeLaplacian.stats.illConditioned;
+    if (!st.ppeLaplacian.rowModel.empty()) { // which way of a composite PPE Laplacian built each row; -1: no row (walls)
+      auto& m = st.cloud.scalar(kLaplacianModelField);
+      for (Index i = 0; i < st.cloud.size(); ++i)
+        m[i] = st.neighbours.searched(i) ? double(st.ppeLaplacian.rowModel[size_t(i)]) : -1.0;
+    }
   }
 
 private:
