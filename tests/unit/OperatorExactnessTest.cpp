@@ -3,7 +3,7 @@
 // Each model declares the monomials it reproduces (ModelInfo::exactFor). For every declared monomial the
 // stencil must reproduce the exact derivative to <= 1e-10 relative error at interior particles; for every
 // quadratic monomial NOT declared, the error must be visible (> 1e-6), so a class cannot be under-declared
-// silently either. New models are picked up from the registry with no edit here.
+// silently either. Cubic tokens ("x3", "x2y", "xyz", ...) are checked where a model declares them. New models are picked up from the registry with no edit here.
 #include "sph/core/Lattice.hpp"
 #include "sph/operators/Operator.hpp"
 #include "sph/plugin/Registry.hpp"
@@ -12,54 +12,71 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cctype>
+#include <cmath>
+
 using namespace sph;
 
 namespace {
 
 const Registry& registry() { return staticRegistry(); }
 
-// Value and derivatives of a monomial token at x; `deriv` indexes the stencil component of the given kind.
+// A monomial token as exponents: "1", "x", "x2", "xy", "x3", "x2y", "xyz", ...; "r2" is |r|^2 (a sum of three).
+using Exponents = std::array<int, 3>;
+std::vector<Exponents> parseToken(const std::string& t) {
+  if (t == "1") return {{0, 0, 0}};
+  if (t == "r2") return {{2, 0, 0}, {0, 2, 0}, {0, 0, 2}};
+  Exponents e{0, 0, 0};
+  for (size_t k = 0; k < t.size(); ++k) {
+    const int a = t[k] - 'x';
+    const bool power = k + 1 < t.size() && std::isdigit(static_cast<unsigned char>(t[k + 1]));
+    e[size_t(a)] += power ? t[++k] - '0' : 1;
+  }
+  return {e};
+}
+int degree(const std::string& t) {
+  const auto e = parseToken(t).front();
+  return e[0] + e[1] + e[2];
+}
+// d^(order) of x^e along the axes `along` (each entry one derivative), at x.
+template <int D> double derivative(const Exponents& e, std::vector<int> along, const Vec<D>& x) {
+  Exponents p = e;
+  double c = 1;
+  for (int a : along) {
+    c *= p[size_t(a)];
+    p[size_t(a)] = std::max(0, p[size_t(a)] - 1);
+  }
+  if (c == 0) return 0;
+  for (int a = 0; a < 3; ++a)
+    if (p[size_t(a)] > 0) {
+      if (a >= D) return 0; // a z monomial in 2D is zero on the cloud... and never declared
+      c *= std::pow(x[a], p[size_t(a)]);
+    }
+  return c;
+}
 template <int D> double monomial(const std::string& t, const Vec<D>& x) {
-  auto c = [&](char a) { return x[a - 'x']; };
-  if (t == "1") return 1.0;
-  if (t.size() == 1) return c(t[0]);
-  if (t == "r2") return x.squaredNorm();
-  if (t.size() == 2 && t[1] == '2') return c(t[0]) * c(t[0]);
-  return c(t[0]) * c(t[1]);
+  double v = 0;
+  for (const auto& e : parseToken(t)) v += derivative<D>(e, {}, x);
+  return v;
 }
 template <int D> double exactDerivative(const std::string& t, OperatorKind kind, int comp, const Vec<D>& x) {
-  const auto names = componentNames(kind, D);
-  const std::string n = names[size_t(comp)];
-  auto has = [&](char a) { return t.find(a) != std::string::npos; };
   if (kind == OperatorKind::Interpolation) return monomial<D>(t, x);
-  if (kind == OperatorKind::Gradient) {
-    const char a = n[0];
-    if (t == "1") return 0;
-    if (t.size() == 1) return t[0] == a ? 1 : 0;
-    if (t == "r2") return 2 * x[a - 'x'];
-    if (t[1] == '2') return t[0] == a ? 2 * x[a - 'x'] : 0;
-    if (t[0] == a) return x[t[1] - 'x'];
-    if (t[1] == a) return x[t[0] - 'x'];
-    return 0;
+  const std::string n = componentNames(kind, D)[size_t(comp)];
+  double v = 0;
+  for (const auto& e : parseToken(t)) {
+    if (kind == OperatorKind::Gradient) v += derivative<D>(e, {n[0] - 'x'}, x);
+    else if (kind == OperatorKind::Laplacian)
+      for (int d = 0; d < D; ++d) v += derivative<D>(e, {d, d}, x);
+    else v += derivative<D>(e, {n[1] - 'x', n[2] - 'x'}, x); // "dxy"
   }
-  // second derivatives
-  auto second = [&](char a, char b) -> double {
-    if (t == "r2") return a == b ? 2 : 0;
-    if (t.size() < 2) return 0;
-    if (t[1] == '2') return (a == b && t[0] == a) ? 2 : 0;
-    return (a != b && has(a) && has(b)) ? 1 : 0;
-  };
-  if (kind == OperatorKind::Laplacian) {
-    double s = 0;
-    for (int d = 0; d < D; ++d) s += second(char('x' + d), char('x' + d));
-    return s;
-  }
-  return second(n[1], n[2]); // "dxy" -> x, y
+  return v;
 }
 
+// The quadratic tokens (checked both ways) and the cubic ones (checked where declared).
 std::vector<std::string> tokensFor(int D) {
-  if (D == 2) return {"1", "x", "y", "x2", "y2", "xy", "r2"};
-  return {"1", "x", "y", "z", "x2", "y2", "z2", "xy", "yz", "zx", "r2"};
+  if (D == 2) return {"1", "x", "y", "x2", "y2", "xy", "r2", "x3", "y3", "x2y", "y2x"};
+  return {"1", "x", "y", "z", "x2", "y2", "z2", "xy", "yz", "zx", "r2", "x3", "y3", "z3", "x2y", "x2z", "y2x", "y2z", "z2x", "z2y", "xyz"};
 }
 
 template <int D> void checkModel(const ModelEntry& e) {
@@ -90,7 +107,8 @@ template <int D> void checkModel(const ModelEntry& e) {
       if (declared) {
         EXPECT_LE(maxRel, 1e-10) << e.info.name << " " << D << "D should be exact for " << t << " (component "
                                  << s.components[size_t(c)] << ")";
-      } else if (t.size() == 2 && e.info.kind != OperatorKind::Interpolation && e.info.kind != OperatorKind::Gradient) {
+      } else if (t.size() == 2 && degree(t) == 2 && e.info.kind != OperatorKind::Interpolation &&
+                 e.info.kind != OperatorKind::Gradient) {
         // an undeclared quadratic must visibly fail on a disordered cloud (only components it affects)
         const bool affects = std::abs(exactDerivative<D>(t, e.info.kind, c, Vec<D>::Constant(0.5))) > 0 ||
                              e.info.kind == OperatorKind::Laplacian;
