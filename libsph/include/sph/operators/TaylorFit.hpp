@@ -77,8 +77,8 @@ public:
       pair(k, r, W_[size_t(k)]);
       basis(r * invH, P); // a multiply per pair: the division's latency held up the accumulation
       const VecP sP = W_[size_t(k)] * P;
-      for (int a = 0; a < size; ++a) // lower triangle only: M is symmetric
-        for (int b = a; b < size; ++b) M_(b, a) += sP[a] * P[b];
+      // the whole outer product, vectorised; only its lower triangle (M(b, a) += sP[a] P[b], b >= a) is kept
+      M_.noalias() += P * sP.transpose();
     }
     for (int a = 0; a < size; ++a)
       for (int b = a + 1; b < size; ++b) M_(a, b) = M_(b, a);
