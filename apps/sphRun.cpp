@@ -191,6 +191,19 @@ void loadCasePlugins(const Case& c, PluginLoader& loader, const Registry& regist
     if (!reported.insert(name.where.key).second) continue;
     checkModelName(registry, name, kind, errors);
   }
+  // isph: the Laplacian models' parameters, refused now if a model does not declare them or they are out of range
+  const auto& sc = c.schemes;
+  const std::string viscous = sc.viscousLaplacian.value.empty() ? sc.laplacian.value : sc.viscousLaplacian.value;
+  for (const auto& [model, params, where] :
+       {std::tuple{sc.laplacian.value, sc.laplacianParameters, sc.laplacianParametersWhere},
+        std::tuple{viscous, sc.viscousLaplacianParameters, sc.viscousLaplacianParametersWhere}}) {
+    if (params.empty() || !registry.contains(model)) continue;
+    try {
+      Registry::resolve(registry.find(model, OperatorKind::Laplacian), params);
+    } catch (const UserError& e) {
+      errors.emplace_back(where, e.message(), e.hint());
+    }
+  }
 }
 
 

@@ -312,3 +312,23 @@ TEST(SphRun, IsphWithACompositePpeLaplacianWritesLaplacianModel) {
   for (int w : seen) EXPECT_TRUE(w >= -1 && w <= 2) << w;
   EXPECT_GE(seen.size(), 2u);
 }
+
+// The ISPH Laplacian's parameters come from schemes.laplacianParameters; a name the model does not declare is a
+// located error before the run.
+TEST(SphRun, LaplacianParametersAreCheckedAgainstTheModel) {
+  const fs::path dir = copyCase(kSource / "cases" / "lidDrivenCavityRe100", "laplacianParameters");
+  std::string schemes = readText(dir / "system" / "schemes.yaml");
+  const auto at = schemes.find("laplacian:");
+  schemes.replace(at, schemes.find('\n', at) - at, "laplacian: EDGE_CUBIC\nlaplacianParameters: {asymetryThreshold: 0.1}");
+  writeText(dir / "system" / "schemes.yaml", schemes);
+  const Result bad = runCase(dir, "--validate");
+  EXPECT_EQ(bad.exitCode, 1);
+  EXPECT_TRUE(contains(bad.err, "schemes.yaml:")) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "asymetryThreshold")) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "asymmetryThreshold")) << bad.err; // the valid names
+  const auto typo = schemes.find("asymetry");
+  schemes.replace(typo, 8, "asymmetry");
+  writeText(dir / "system" / "schemes.yaml", schemes);
+  const Result good = runCase(dir, "--validate");
+  EXPECT_EQ(good.exitCode, 0) << good.err;
+}

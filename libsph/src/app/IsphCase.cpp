@@ -164,6 +164,9 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   s.backend = c.schemes.neighbourSearch;
   s.ppeLaplacian = c.schemes.laplacian.value;
   s.viscousLaplacian = c.schemes.viscousLaplacian.value.empty() ? s.ppeLaplacian : c.schemes.viscousLaplacian.value;
+  s.ppeParameters = c.schemes.laplacianParameters;
+  s.viscousParameters = c.schemes.viscousLaplacian.value.empty() ? c.schemes.laplacianParameters
+                                                                 : c.schemes.viscousLaplacianParameters;
   s.gradient = c.schemes.gradient.value;
   s.cfl = c.control.cfl;
   if (c.control.deltaT) s.dtFixed = *c.control.deltaT;

@@ -138,6 +138,10 @@ Schema schemesSchema() {
       .optional("laplacian", Spec::string(), "FULL_INVERSE2", "Laplacian model")
       .optional("interpolation", Spec::string(), "SHEPARD", "interpolation model")
       .optional("viscousLaplacian", Spec::string(), "Laplacian model of the viscous term (isph; default: laplacian)")
+      .optional("laplacianParameters", Spec::dictOf(Spec::number()),
+                "parameters of the Laplacian model (isph; name: number; the viscous term's too unless viscousLaplacian is given)")
+      .optional("viscousLaplacianParameters", Spec::dictOf(Spec::number()),
+                "parameters of the viscous Laplacian model (isph; name: number)")
       .optional("operators", Spec::listOf(Spec::mapping(op)), std::vector<std::string>{},
                 "operations of the `operators` application");
   return s;
@@ -424,6 +428,18 @@ void extractControl(MapView m, ControlSettings& c, Errors& errors) {
   c.checkpoint.keep = int(cp.integer("keep", 3));
 }
 
+// A model's parameters as a case file gives them (name: number; the schema has checked the types).
+ParameterSet readModelParameters(const YAML::Node& p) {
+  ParameterSet set;
+  if (p.IsMap())
+    for (auto it = p.begin(); it != p.end(); ++it) {
+      double v = 0;
+      yaml::parseDouble(it->second, v);
+      set[it->first.Scalar()] = v;
+    }
+  return set;
+}
+
 void extractSchemes(MapView m, SchemeSettings& s, Errors& errors) {
   s.kernelName = m.str("kernel", "wendlandC2");
   if (!parseKernel(s.kernelName, s.kernel)) s.kernel = KernelType::WendlandC2;
@@ -434,6 +450,13 @@ void extractSchemes(MapView m, SchemeSettings& s, Errors& errors) {
   s.laplacian = m.located("laplacian", "FULL_INVERSE2");
   s.interpolation = m.located("interpolation", "SHEPARD");
   s.viscousLaplacian = m.located("viscousLaplacian", "");
+  s.laplacianParameters = readModelParameters(m.get("laplacianParameters"));
+  s.laplacianParametersWhere = m.where("laplacianParameters");
+  s.viscousLaplacianParameters = readModelParameters(m.get("viscousLaplacianParameters"));
+  s.viscousLaplacianParametersWhere = m.where("viscousLaplacianParameters");
+  if (!s.viscousLaplacianParameters.empty() && s.viscousLaplacian.value.empty())
+    errors.emplace_back(s.viscousLaplacianParametersWhere, "viscousLaplacianParameters without viscousLaplacian",
+                        "the viscous term uses laplacian and laplacianParameters unless viscousLaplacian names a model");
   const YAML::Node ops = m.get("operators");
   if (!ops.IsSequence()) return;
   std::set<std::string> outputs;
@@ -446,13 +469,7 @@ void extractSchemes(MapView m, SchemeSettings& s, Errors& errors) {
     t.model = o.located("model", "");
     t.input = o.located("input", "");
     t.kind = enumIndex(operatorKindNames(), o.str("kind", "laplacian"), OperatorKind::Laplacian);
-    const YAML::Node p = o.get("parameters");
-    if (p.IsMap())
-      for (auto it = p.begin(); it != p.end(); ++it) {
-        double v = 0;
-        yaml::parseDouble(it->second, v);
-        t.parameters[it->first.Scalar()] = v;
-      }
+    t.parameters = readModelParameters(o.get("parameters"));
     if (!t.output.value.empty() && !outputs.insert(t.output.value).second)
       errors.emplace_back(t.output.where, "duplicate output '" + t.output.value + "'");
     s.operators.push_back(std::move(t));

@@ -85,6 +85,9 @@ struct SchemeSettings {
   Located<std::string> laplacian{"FULL_INVERSE2", {}};
   Located<std::string> interpolation{"SHEPARD", {}};
   Located<std::string> viscousLaplacian{"", {}}; // empty: same as laplacian
+  // isph: parameters of the PPE Laplacian model and of the viscous one (the PPE's when viscousLaplacian is not given)
+  ParameterSet laplacianParameters, viscousLaplacianParameters;
+  ErrorLocation laplacianParametersWhere, viscousLaplacianParametersWhere;
   std::vector<OperatorTask> operators;
 };
 
