@@ -214,11 +214,12 @@ TEST(Convergence3D, FullInverseSecondOrderOnPaddedLattice) {
 
 // --- the edge of a cloud: every particle of the truncated cloud ----------------------------------------------
 //
-// All-particle RMSE of the Laplacian (sphVerify --models FULL_INVERSE2,EDGE_CUBIC --n 40,80,160,320 --eps 0,0.2):
-//   eps = 0:   FULL_INVERSE2  0.37 / 0.128 / 0.0455 / 0.0161   rate 1.50 (edge rows one-sided: O(h) there)
-//              EDGE_CUBIC     - / 0.0144 / 0.00359 / 0.000898  rate 2.00
-//   eps = 0.2: FULL_INVERSE2  - / 0.145 / 0.0515 / 0.0247      rate 1.49 / 1.06
-//              EDGE_CUBIC     - / 0.0187 / 0.00473 / 0.00135   rate 1.98 / 1.81
+// All-particle RMSE of the Laplacian at n = 40 / 80 / 160 / 320 (scripts/edge_accuracy_study.sh,
+// docs/results/edgeAccuracy.md):
+//   eps = 0:   FULL_INVERSE2  0.359 / 0.128 / 0.0455 / 0.0161    rate 1.50 (edge rows one-sided: O(h) there)
+//              EDGE_CUBIC     0.0582 / 0.0144 / 0.00359 / 0.000898  rate 2.00
+//   eps = 0.2: FULL_INVERSE2  0.394 / 0.145 / 0.0515 / 0.0247    rate 1.49, 1.06
+//              EDGE_CUBIC     0.0776 / 0.0187 / 0.00473 / 0.00135  rate 1.98, 1.81
 // GMLS of order 3 (Compadre, the same lattice clouds, figures of the issue "As accurate at the edge as inside"):
 //   eps = 0: 0.0882 / 0.0221 / 0.00552, eps = 0.2: 0.0742 / 0.0186 / 0.00463 at n = 80 / 160 / 320.
 
