@@ -3,6 +3,7 @@
 // every kind of bad input (typo in a key, wrong type, unknown model, missing plugin, unknown field) exits 1 with
 // a `file:line:col: key:` message; --validate and --list-plugins.
 #include "../support/SphRunProcess.hpp"
+#include "sph/plugin/PluginApi.hpp"
 
 #include <gtest/gtest.h>
 
@@ -169,7 +170,8 @@ TEST(SphRun, WrongAbiPluginIsRefusedOnce) {
   EXPECT_EQ(r.exitCode, 1);
   const std::string so = (kBin / "test-plugins" / "sphplugin_WrongAbi.so").string();
   EXPECT_TRUE(contains(r.err, "/system/controlDict.yaml:6:8: controlDict.libs[0]: plugin '" + so +
-                              "' has plugin ABI 999, this libsph expects 1 (rebuild it against libsph "))
+                              "' has plugin ABI 999, this libsph expects " + std::to_string(sph::kPluginAbiVersion) +
+                              " (rebuild it against libsph "))
       << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
