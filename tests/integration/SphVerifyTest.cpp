@@ -79,3 +79,26 @@ TEST(SphVerify, BadFieldExpressionIsOneLineError) {
   EXPECT_TRUE(contains(r.err, "--field 'sin(x'")) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
+
+// --field in the lattice study: a cubic is reproduced at every particle of a regular lattice by EDGE_CUBIC (and the
+// rows per way are counted in conditioning.csv).
+TEST(SphVerify, LatticeStudyOfAnExpressionField) {
+  const fs::path out = freshDir("SphVerifyTest", "lattice");
+  const RunResult r = sphVerify("--models EDGE_CUBIC --field 'x^3 - x*y^2 + 2*y^3' --n 16,24 --eps 0 --threads 1 --no-plots --out '" +
+                                out.string() + "'");
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  std::istringstream csv(readText(out / "convergence.csv"));
+  std::string line;
+  std::getline(csv, line);
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string t; std::getline(ss, t, ',');) f.push_back(t);
+    ASSERT_GE(f.size(), 10u) << line;
+    EXPECT_LT(std::stod(f[9]), 1e-6) << line; // max |error|, every particle
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4); // two sizes x (all, interior)
+  EXPECT_TRUE(contains(readText(out / "conditioning.csv"), "CUBIC_WIDE=")) << readText(out / "conditioning.csv");
+}
