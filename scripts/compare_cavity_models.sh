@@ -8,7 +8,9 @@
 #   THREADS    default 2 (OpenMP threads per run)
 #   END_TIME   default: the case's endTime
 #   VARIANTS   environment: which MODEL:SHIFT variants to run (default all six, shifting-on first), e.g.
-#              VARIANTS="FULL_INVERSE2:true"; a second call with the same OUT_DIR adds to the same summary
+#              VARIANTS="FULL_INVERSE2:true"; a second call with the same OUT_DIR adds to the same summary.
+#              MODEL may be PPE/VISCOUS, two Laplacian models: the PPE's and the viscous term's (viscousLaplacian),
+#              e.g. VARIANTS="EDGE_CUBIC/FULL_INVERSE2:true" (folder EDGE_CUBIC+visc-FULL_INVERSE2_shift-true)
 #   JOBS=2     environment: runs at a time (default 1). On 2 cores, JOBS=2 THREADS=1 gives more throughput than
 #              one 2-thread run at a time (a 2-thread cavity step is ~1.6x faster than a 1-thread one, not 2x).
 # Each variant's deviation from Ghia (RMS and max / U on both centrelines) and wall time come from its own run;
@@ -23,18 +25,21 @@ end="${4:-}"
 jobs="${JOBS:-1}"
 bin="${BUILD_DIR:-$root/build}/bin/sphRun"
 mkdir -p "$out"
-run_variant() { # model shift
-  local model="$1" shift="$2" v="$out/${1}_shift-$2"
+run_variant() { # model[/viscous model] shift
+  local model="${1%%/*}" viscous="" shift="$2" v
+  [ "$1" != "$model" ] && viscous="${1#*/}"
+  v="$out/${model}${viscous:++visc-$viscous}_shift-$2"
   rm -rf "$v"; mkdir -p "$v"
   cp -r "$case_dir/system" "$case_dir/constant" "$v/"
   sed -i "s/^laplacian: .*/laplacian: $model/" "$v/system/schemes.yaml"
+  [ -n "$viscous" ] && sed -i "s/^viscousLaplacian: .*//; s/^laplacian: .*/&\nviscousLaplacian: $viscous/" "$v/system/schemes.yaml"
   sed -i "/^shifting:/,/^[a-z]/ s/enabled: .*/enabled: $shift/" "$v/system/solver.yaml"
   [ "$shift" = true ] || sed -i "s/^writeFields: .*/writeFields: [velocity, pressure]/" "$v/system/controlDict.yaml"
   local args=(-case "$v" -threads "$threads" --no-progress)
   [ -n "$end" ] && args+=(-endTime "$end")
-  echo "== $model, shifting $shift ($(date +%T))"
-  "$bin" "${args[@]}" > "$v/log.sphRun" 2>&1 || echo "   ($model, shifting $shift failed: see $v/log.sphRun)"
-  echo "== $model, shifting $shift done ($(date +%T))"
+  echo "== $1, shifting $shift ($(date +%T))"
+  "$bin" "${args[@]}" > "$v/log.sphRun" 2>&1 || echo "   ($1, shifting $shift failed: see $v/log.sphRun)"
+  echo "== $1, shifting $shift done ($(date +%T))"
 }
 variants="${VARIANTS:-NORMAL:true PART_INVERSE2:true FULL_INVERSE2:true NORMAL:false PART_INVERSE2:false FULL_INVERSE2:false}"
 for variant in $variants; do
