@@ -19,7 +19,8 @@
 // CUBIC_LAPLACIAN / CUBIC_HESSIAN fit every row (asymmetry threshold 0). EDGE_CUBIC / EDGE_CUBIC_HESSIAN take the
 // threshold as a parameter: the composite that uses the cheap stencil where it is as good.
 // In the PPE of the walled Re = 1000 cavity the CUBIC rows need ppe.preconditioner ilut: with ilu0 the PPE stops
-// converging near t = 6.5, with ilut the run reaches t = 50 at FULL_INVERSE2's deviation (docs/results/cavityEdgeCubic.md).
+// converging near t = 6.5, with ilut the run reaches t = 50 at FULL_INVERSE2's deviation
+// (docs/results/cavityEdgeCubic.md).
 //
 // Ill-conditioned rows: fewer than 9 (19) neighbours, or neighbours on a cubic curve, make M_i singular. A cubic row
 // whose condition estimate (max_j L_jj / min_j L_jj)^2 from the Cholesky factor M_i = L L^T (TaylorFit::solve)
