@@ -210,7 +210,8 @@ int main(int argc, char** argv) {
 namespace {
 
 // Read x,y[,z][,volume] CSV (header required) into a cloud; volume defaults to the mean-spacing estimate.
-template <int D> ParticleCloud<D> readPointsCsv(const std::string& file) {
+// `extent` receives the diagonal of the cloud's bounding box.
+template <int D> ParticleCloud<D> readPointsCsv(const std::string& file, double& extent) {
   std::ifstream in(file);
   if (!in) throw UserError(ErrorLocation{file}, "cannot open points file");
   std::string line;
@@ -243,6 +244,7 @@ template <int D> ParticleCloud<D> readPointsCsv(const std::string& file) {
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);
   }
+  extent = (hi - lo).norm();
   const double vol = (hi - lo).prod() / double(c.size());
   for (Index i = 0; i < c.size(); ++i) c.volume[i] = at.count("volume") ? rows[size_t(i)][size_t(at["volume"])] : vol;
   return c;
@@ -263,16 +265,12 @@ struct RegionError {
 template <int D>
 int pointsImpl(const std::string& file, const std::vector<const ModelEntry*>& models, const StudyCase& base,
                const std::string& fieldExpression, double edgeDistance, const fs::path& out) {
-  auto cloud = readPointsCsv<D>(file);
+  double extent = 0;
+  auto cloud = readPointsCsv<D>(file, extent);
   const double dx = std::pow(cloud.volume.mean(), 1.0 / D);
   Box<D> box;
   auto nl = buildNeighbourList<D>(cloud, box, {base.kernel, base.hOverDx * dx, NeighbourBackend::CellList});
-  Vec<D> lo = Vec<D>::Constant(1e300), hi = Vec<D>::Constant(-1e300);
-  for (Index i = 0; i < cloud.size(); ++i) {
-    lo = lo.cwiseMin(cloud.x(i));
-    hi = hi.cwiseMax(cloud.x(i));
-  }
-  const auto field = fieldExpression.empty() ? sineField() : expressionField(fieldExpression, 2e-3 * (hi - lo).norm());
+  const auto field = fieldExpression.empty() ? sineField() : expressionField(fieldExpression, 2e-3 * extent);
   const std::vector<double> distance = edgeDistances<D>(cloud, nl);
   const double interiorFrom = edgeDistance >= 0 ? edgeDistance : 3.0 * nl.radius;
   Index interior = 0;

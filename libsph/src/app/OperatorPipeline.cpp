@@ -37,10 +37,10 @@ ErrorLocation withKey(ErrorLocation w, const std::string& suffix) {
   return w;
 }
 
-// Output field names of one task (hessian: one per component).
 // The field a composite model's task writes beside its output: which way built each row (Stencil::rowModel).
 std::string rowModelField(const OperatorTask& t) { return t.output.value + "_rowModel"; }
 
+// Output field names of one task (hessian: one per component).
 std::vector<std::string> outputNames(const OperatorTask& t, int dim) {
   if (t.kind != OperatorKind::Hessian) return {t.output.value};
   std::vector<std::string> out;

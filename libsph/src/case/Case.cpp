@@ -14,7 +14,6 @@
 #include "sph/formats/ParameterSchema.hpp"
 #include "sph/formats/YamlSchema.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -914,13 +913,16 @@ std::string expressionError(const std::string& expression) { return Expression::
 template <int D>
 Eigen::VectorXd evaluateExpression(const std::string& expression, const ParticleCloud<D>& cloud, double t,
                                    const ErrorLocation& where) {
-  const std::string error = Expression::error(expression);
-  if (!error.empty()) throw UserError(where, "cannot parse expression: " + error);
-  Expression e(expression);
+  std::unique_ptr<Expression> e;
+  try {
+    e = std::make_unique<Expression>(expression);
+  } catch (const UserError&) { // located here, with muparser's message alone
+    throw UserError(where, "cannot parse expression: " + Expression::error(expression));
+  }
   Eigen::VectorXd v(cloud.size());
   for (Index i = 0; i < cloud.size(); ++i) {
     const Vec<D> x = cloud.x(i);
-    v[i] = e(x[0], x[1], D == 3 ? x[D - 1] : 0.0, t);
+    v[i] = (*e)(x[0], x[1], D == 3 ? x[D - 1] : 0.0, t);
   }
   return v;
 }

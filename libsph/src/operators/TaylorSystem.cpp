@@ -50,9 +50,7 @@ template <int D> bool TaylorSystem<D>::gather(Index i, const ParticleCloud<D>& c
 
 template <int D>
 bool correctionMatrix(Index i, const ParticleCloud<D>& cloud, const NeighbourList<D>& nl, Mat<D>& L, double& rcond) {
-  Mat<D> moment = Mat<D>::Zero();
-  for (Index p = nl.begin(i); p < nl.end(i); ++p)
-    moment.noalias() += cloud.volume[nl.neighbour[size_t(p)]] * nl.gradW(p) * nl.rij.col(p).transpose();
+  const Mat<D> moment = momentMatrix<D>(i, cloud, nl);
   const Mat<D> inverse = smallInverse(moment);
   rcond = nl.count(i) > 0 ? reciprocalCondition(moment, inverse) : 0.0;
   if (rcond > 1e-10 && std::isfinite(rcond)) {

@@ -8,6 +8,15 @@
 
 namespace sph {
 
+// The moment matrix B_i = sum_j V_j grad w_ij (x) r_ij that the correction inverts (and whose smallest eigenvalue
+// is the support fullness of SupportShape.hpp).
+template <int D> Mat<D> momentMatrix(Index i, const ParticleCloud<D>& cloud, const NeighbourList<D>& nl) {
+  Mat<D> moment = Mat<D>::Zero();
+  for (Index p = nl.begin(i); p < nl.end(i); ++p)
+    moment.noalias() += cloud.volume[nl.neighbour[size_t(p)]] * nl.gradW(p) * nl.rij.col(p).transpose();
+  return moment;
+}
+
 template <int D>
 bool correctionMatrix(Index i, const ParticleCloud<D>& cloud, const NeighbourList<D>& nl, Mat<D>& L, double& rcond);
 

@@ -11,8 +11,9 @@
 // singular (measured with sphVerify, n = 160: at most one row of 25,600 has an LU condition estimate above 1e4,
 // yet the edge rows carry errors of O(1) and make the all-particle RMSE 0.21 (eps 0) and 5.4 (eps 0.2)). A row is
 // therefore flagged when (a) the LU reciprocal condition estimate of K is below 1/conditionLimit, or (b) its
-// asymmetry |K - K^T|_F exceeds asymmetryTolerance |K|_F (default 0.02; interior rows of a regular lattice have ~0). Flagged rows are solved on the symmetric form K = sum_j Ws_ij p_ij p_ij^T
-// (T = p, Ws = V_j r.grad w / |r|^2 >= 0: weighted least squares, same exactness class; FULL_INVERSE2_ROBUST);
+// asymmetry |K - K^T|_F exceeds asymmetryTolerance |K|_F (default 0.02; interior rows of a regular lattice have ~0).
+// Flagged rows are solved on the symmetric form K = sum_j Ws_ij p_ij p_ij^T (T = p, Ws = V_j r.grad w / |r|^2 >= 0:
+// weighted least squares, same exactness class; FULL_INVERSE2_ROBUST);
 // if that is singular too, TaylorModel's isotropic fallback applies. Flagged and fallback rows are counted in the
 // stencil statistics. conditionLimit = asymmetryTolerance = 1e300 reproduces the seed's model as published.
 #pragma once

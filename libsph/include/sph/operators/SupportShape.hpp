@@ -20,7 +20,7 @@
 // the kernel-gradient estimate of grad 1 made dimensionless. It is 0 in the interior of a regular lattice (0.045 on
 // the second row from its edge, 0.59 on the edge row) and grows with disorder: median 0.15, up to 0.55 at eps = 0.2.
 #pragma once
-#include "sph/neighbours/NeighbourList.hpp"
+#include "sph/operators/CorrectionMatrix.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -31,9 +31,7 @@ namespace sph {
 inline constexpr double kEdgeFullness = 0.65;
 
 template <int D> double supportFullness(Index i, const ParticleCloud<D>& cloud, const NeighbourList<D>& nl) {
-  Mat<D> B = Mat<D>::Zero();
-  for (Index p = nl.begin(i); p < nl.end(i); ++p)
-    B.noalias() += cloud.volume[nl.neighbour[size_t(p)]] * nl.gradW(p) * nl.rij.col(p).transpose();
+  const Mat<D> B = momentMatrix<D>(i, cloud, nl);
   const Mat<D> S = 0.5 * (B + B.transpose());
   if constexpr (D == 2) {
     const double mean = 0.5 * (S(0, 0) + S(1, 1)), half = 0.5 * (S(0, 0) - S(1, 1));

@@ -7,7 +7,8 @@
 //     first derivatives  x, y[, z];
 //     second             xx, yy[, zz], xy[, yz, zx]   (the component order of componentNames(Hessian, D));
 //     third (Order 3)    2D: xxx, xxy, xyy, yyy;  3D: xxx, yyy, zzz, xxy, xxz, yyx, yyz, zzx, zzy, xyz
-//   M_i = sum_j W_j P_j P_j^T,  W_j = V_j w_ij,  c = M_i^-1 sum_j W_j P_j (phi_j - phi_i).
+//   M_i = sum_j W_j P_j P_j^T,  c = M_i^-1 sum_j W_j P_j (phi_j - phi_i),  W_j the caller's weights (V_j w_ij
+//   over the list's row, fit(i, cloud, nl)).
 // A linear functional g . c / h^|alpha| of the coefficients is then the stencil a_ij = W_j (M_i^-1 g) . P_j / h^|alpha|,
 // exact for every polynomial of degree <= Order wherever M_i is invertible: at least `size` neighbours in
 // general position (Order 2: 5 in 2D, 9 in 3D; Order 3: 9 in 2D, 19 in 3D). invert() and solve() return a
@@ -18,7 +19,6 @@
 
 #include <Eigen/Cholesky>
 #include <limits>
-
 #include <vector>
 
 namespace sph {
