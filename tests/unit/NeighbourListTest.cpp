@@ -3,6 +3,7 @@
 // pair sets, r_ij, row order, bit-identity between backends and thread counts, w and grad w against the
 // kernel, and the errors for too-small periodic boxes.
 #include "sph/neighbours/NeighbourList.hpp"
+#include "sph/neighbours/VerletList.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -294,4 +295,91 @@ TEST(NeighbourList, TooSmallPeriodicBoxIsUserError) {
     EXPECT_THROW(buildNeighbourList<3>(c3, box3, NeighbourSettings{KernelType::WendlandC2, 0.0, b}), UserError);
     EXPECT_THROW(buildNeighbourList<3>(c3, box3, NeighbourSettings{KernelType::WendlandC2, -1.0, b}), UserError);
   }
+}
+
+// The Verlet list gives the list a new search gives, bit for bit, while the particles drift (periodic and walled,
+// with a row mask, both backends), and searches again exactly when a particle has moved half the skin.
+template <int D> void checkVerletList(const std::array<bool, D>& periodic, NeighbourBackend backend) {
+  const auto box = makeBox<D>(periodic);
+  auto c = randomCloud<D>(box, D == 2 ? 900 : 1500, 23);
+  const double h = D == 2 ? 0.03 : 0.06, skin = 0.5; // skin 0.5 h: a search when a particle has moved 0.25 h
+  std::vector<char> rows(size_t(c.size()));
+  for (size_t i = 0; i < rows.size(); ++i) rows[i] = i % 5 != 0;
+  const NeighbourSettings s{KernelType::WendlandC2, h, backend, &rows};
+  VerletList<D> verlet(skin);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::Matrix<double, Eigen::Dynamic, D> x0 = c.position;
+  long expectedSearches = 0;
+  for (int step = 0; step < 12; ++step) {
+    // the first update searches; afterwards a search is due iff some particle is 0.25 h or more from x0
+    double moved = 0;
+    for (Index i = 0; i < c.size(); ++i) moved = std::max(moved, minimumImage<D>(Vec<D>(x0.row(i).transpose()), c.x(i), box).norm());
+    const bool due = step == 0 || moved >= 0.5 * skin * h;
+    if (due) { ++expectedSearches; x0 = c.position; }
+    const auto kept = verlet.update(c, box, s);
+    EXPECT_EQ(verlet.searches(), expectedSearches) << "step " << step << ", largest move " << moved / h << " h";
+    expectIdentical<D>(kept, buildNeighbourList<D>(c, box, s), "Verlet list at step " + std::to_string(step));
+    for (Index i = 0; i < c.size(); ++i) ASSERT_EQ(kept.searched(i), rows[size_t(i)] != 0);
+    // drift: every particle by 0.06 h in a random direction, wrapped into periodic directions
+    for (Index i = 0; i < c.size(); ++i) {
+      Vec<D> d;
+      for (int k = 0; k < D; ++k) d[k] = g(rng);
+      Vec<D> x = c.x(i) + 0.06 * h * d.normalized();
+      for (int k = 0; k < D; ++k)
+        if (periodic[k]) x[k] = box.lo[k] + std::fmod(x[k] - box.lo[k] + (box.hi[k] - box.lo[k]), box.hi[k] - box.lo[k]);
+      c.setX(i, x);
+    }
+  }
+  EXPECT_GT(verlet.reuses(), 6); // the drift of 0.06 h per step allows four steps per search
+  EXPECT_GT(verlet.searches(), 2);
+  verlet.invalidate();
+  verlet.update(c, box, s);
+  EXPECT_EQ(verlet.searches(), expectedSearches + 1);
+}
+
+TEST(VerletList, SameListAsANewSearch2D) {
+  for (auto b : {NeighbourBackend::CellList, NeighbourBackend::KdTree}) {
+    checkVerletList<2>({false, false}, b);
+    checkVerletList<2>({true, true}, b);
+  }
+}
+
+TEST(VerletList, SameListAsANewSearch3D) { checkVerletList<3>({true, false, true}, NeighbourBackend::CellList); }
+
+// Negative control: candidates kept past half the skin miss pairs. A particle moved by more than the skin onto
+// another is not in the old candidates, and the filter alone does not find it.
+TEST(VerletList, StaleCandidatesMissPairs) {
+  Box<2> box;
+  box.lo = Vec<2>(0, 0);
+  box.hi = Vec<2>(10, 10);
+  ParticleCloud<2> c(2);
+  c.setX(0, Vec<2>(2, 5));
+  c.setX(1, Vec<2>(8, 5));
+  c.volume.setConstant(1.0);
+  const NeighbourSettings s{KernelType::WendlandC2, 1.0, NeighbourBackend::CellList};
+  const PairPattern stale = searchPairs<2>(c, box, 2.0 + 0.5, s.backend);
+  c.setX(1, Vec<2>(3, 5)); // 5 h: far more than half the skin
+  EXPECT_EQ(filterNeighbourList<2>(stale, c, box, s).pairCount(), 0);
+  EXPECT_EQ(buildNeighbourList<2>(c, box, s).pairCount(), 2);
+  VerletList<2> verlet(0.5);
+  c.setX(1, Vec<2>(8, 5));
+  EXPECT_EQ(verlet.update(c, box, s).pairCount(), 0);
+  c.setX(1, Vec<2>(3, 5));
+  EXPECT_EQ(verlet.update(c, box, s).pairCount(), 2); // the list saw the move and searched
+  EXPECT_EQ(verlet.searches(), 2);
+}
+
+// A periodic length too short for the support plus the skin shrinks the skin: the list is still right.
+TEST(VerletList, ShortPeriodicLengthShrinksTheSkin) {
+  Box<2> box;
+  box.lo = Vec<2>(0, 0);
+  box.hi = Vec<2>(1.05, 3.0); // x: just over twice the support radius 0.5
+  box.periodic = {true, false};
+  auto c = randomCloud<2>(box, 300, 31);
+  const NeighbourSettings s{KernelType::WendlandC2, 0.25, NeighbourBackend::CellList};
+  VerletList<2> verlet(1.0);
+  expectIdentical<2>(verlet.update(c, box, s), buildNeighbourList<2>(c, box, s), "short periodic box");
+  expectIdentical<2>(verlet.update(c, box, s), buildNeighbourList<2>(c, box, s), "short periodic box, kept");
+  EXPECT_EQ(verlet.reuses(), 1);
 }

@@ -302,10 +302,13 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   const double steadyTolerance = c.solver.number("steadyStateTolerance");
   long lastPrint = solver.stepCount();
   auto lastPrintTime = std::chrono::steady_clock::now();
+  long stepsRun = 0, neighbourSearches = 0; // in this process (for the summary: how often the Verlet list searched)
   while (solver.time() < tEnd - 1e-12 * std::max(1.0, std::abs(tEnd))) {
     const auto ts = std::chrono::steady_clock::now();
     StepInfo info = solver.step();
     st.total += info.timings;
+    ++stepsRun;
+    neighbourSearches += info.neighbourSearch;
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     steplog << info.step << ',' << info.time << ',' << info.dt << ',' << info.kineticEnergy << ',' << info.maxSpeed << ','
             << info.ppeIterations << ',' << info.ppeResidual << ',' << info.illConditionedRows << ','
@@ -396,6 +399,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
       << std::setprecision(4) << wall << " s:";
   for (const auto& [name, seconds] : total.parts) log << " " << name << " " << seconds << ",";
   log << " output/setup " << wall - total.total() << "\n";
+  log << "isph: neighbour searches: " << neighbourSearches << " in " << stepsRun << " steps\n";
 
   auto dev = sampler.compare(cloud, Uref > 0 ? Uref : 1.0);
   for (const auto& cmp : c.sample.analytic) dev.push_back(compareWithExact<D>(cmp, cloud, isFluid, solver.time(), Uref > 0 ? Uref : 1.0));

@@ -1,10 +1,11 @@
-// Neighbour-list construction: search (either backend) then kernel evaluation, templated on the kernel.
+// Neighbour-list construction: search (either backend) then kernel evaluation, templated on the kernel; or the
+// kernel evaluation of the candidates a wider search kept (filterNeighbourList, for a Verlet list).
 //
 // Particles are split into contiguous chunks, one per thread; each thread searches its chunk into a local
 // buffer of neighbour indices (4 bytes per pair, not the 24 of a candidate: the buffers were the peak of an ISPH
-// step), then rows are written into the CSR arrays with r_ij recomputed as the minimum image, which is how both
-// backends compute it. Rows are sorted by j, so the list (and everything built on it) is identical for any
-// thread count and either backend.
+// step), then the pairs are written with r_ij recomputed as the minimum image, which is how both backends
+// compute it. Rows are sorted by j, so the list (and everything built on it) is identical for any thread count,
+// either backend and from either path.
 #include "sph/neighbours/NeighbourList.hpp"
 #include "sph/neighbours/CellListSearch.hpp"
 #include "sph/neighbours/KdTreeSearch.hpp"
@@ -16,20 +17,32 @@ namespace sph {
 
 namespace {
 
-template <int D, class Search, class K>
-NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const Search& search, const NeighbourSettings& s) {
-  const KernelEval<K, D> ker(s.h);
+// Row i's r_ij, w_ij and the grad-w factor at pair p (r_ij as the minimum image, as both backends compute it).
+template <int D, class K>
+inline void writePair(NeighbourList<D>& nl, Index p, const Vec<D>& rij, const KernelEval<K, D>& ker) {
+  const double r = rij.norm();
+  nl.rij.col(p) = rij;
+  nl.w[p] = ker.W(r);
+  nl.gradWFactor[p] = r > 0 ? -ker.dWdr(r) / r : 0.0;
+}
+
+template <int D> void checkPeriodicLength(const Box<D>& box, double radius) {
+  for (int k = 0; k < D; ++k)
+    if (box.periodic[k] && !(box.hi[k] - box.lo[k] > 2 * radius))
+      throw UserError("periodic length in direction " + std::to_string(k) + " must exceed twice the support radius " +
+                      std::to_string(radius));
+}
+
+template <int D, class Search>
+PairPattern search(const ParticleCloud<D>& cloud, const Search& search, const std::vector<char>* rows, Index expectedPairs) {
   const Index n = cloud.size();
-  NeighbourList<D> nl;
-  nl.h = s.h;
-  nl.radius = ker.radius();
-  nl.selfW = ker.W(0.0);
-  nl.kernel = s.kernel;
-  nl.offset.assign(size_t(n) + 1, 0);
-  if (s.rows) {
-    SPH_CHECK(Index(s.rows->size()) == n, "neighbour row mask has " << s.rows->size() << " entries for " << n << " particles");
-    nl.searchedRows = *s.rows;
+  PairPattern pat;
+  pat.offset.assign(size_t(n) + 1, 0);
+  if (rows) {
+    SPH_CHECK(Index(rows->size()) == n, "neighbour row mask has " << rows->size() << " entries for " << n << " particles");
+    pat.searchedRows = *rows;
   }
+  auto searched = [&](Index i) { return pat.searchedRows.empty() || pat.searchedRows[size_t(i)] != 0; };
 
   const int nt = std::max(1, omp_get_max_threads());
   std::vector<std::vector<int>> local(static_cast<size_t>(nt));
@@ -40,7 +53,7 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const S
   // live in that thread's malloc arena, which keeps its pages apart from the rest of the heap.
   // Row i's neighbour indices appended to out (none for a row left out of the search); row: the backend's scratch.
   auto appendRow = [&](Index i, std::vector<int>& out, std::vector<PairCandidate<D>>& row) {
-    if (!nl.searched(i)) return;
+    if (!searched(i)) return;
     if constexpr (requires { search.queryIndices(i, out); }) { // the indices straight into the buffer
       search.queryIndices(i, out);
     } else {
@@ -49,7 +62,7 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const S
       for (const auto& c : row) out.push_back(c.j);
     }
   };
-  double expected = double(s.expectedPairs);
+  double expected = double(expectedPairs);
   if (expected <= 0 && n > 0) {
     const Index samples = std::min<Index>(n, 256);
     std::vector<int> probe;
@@ -72,7 +85,7 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const S
     for (Index i = chunkBegin[size_t(t)]; i < chunkBegin[size_t(t) + 1]; ++i) {
       const size_t first = buf.size();
       appendRow(i, buf, row);
-      nl.offset[size_t(i) + 1] = Index(buf.size() - first);
+      pat.offset[size_t(i) + 1] = Index(buf.size() - first);
       // Row sorted by j: insertion sort of the indices alone. The cloud is in cell order and the cells are
       // scanned in order, so a row comes out nearly sorted and this is close to one pass.
       for (size_t q = first + 1; q < buf.size(); ++q) {
@@ -84,30 +97,83 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const S
     }
     local[size_t(t)] = std::move(buf);
   }
-  for (Index i = 0; i < n; ++i) nl.offset[size_t(i) + 1] += nl.offset[size_t(i)];
-  const Index np = nl.offset.back();
-  nl.neighbour.resize(size_t(np));
-  nl.rij.resize(D, np);
-  nl.w.resize(np);
-  nl.gradWFactor.resize(np);
-
+  for (Index i = 0; i < n; ++i) pat.offset[size_t(i) + 1] += pat.offset[size_t(i)];
+  pat.neighbour.resize(size_t(pat.offset.back()));
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
-    const int* js = local[size_t(t)].data() - nl.offset[size_t(chunkBegin[size_t(t)])]; // indexed by pair
-    for (Index i = chunkBegin[size_t(t)]; i < chunkBegin[size_t(t) + 1]; ++i) {
-      const Vec<D> xi = cloud.x(i);
-      for (Index p = nl.offset[size_t(i)]; p < nl.offset[size_t(i) + 1]; ++p) {
-        const int j = js[p];
-        const Vec<D> rij = minimumImage<D>(xi, cloud.x(j), box);
-        const double r = rij.norm();
-        nl.neighbour[size_t(p)] = j;
-        nl.rij.col(p) = rij;
-        nl.w[p] = ker.W(r);
-        nl.gradWFactor[p] = r > 0 ? -ker.dWdr(r) / r : 0.0;
-      }
-    }
+    std::copy(local[size_t(t)].begin(), local[size_t(t)].end(), pat.neighbour.begin() + pat.offset[size_t(chunkBegin[size_t(t)])]);
     std::vector<int>().swap(local[size_t(t)]);
+  }
+  return pat;
+}
+
+// The list's header (kernel, h, radius, W(0)) and pattern, with room for the pair geometry.
+template <int D, class K> NeighbourList<D> emptyList(const KernelEval<K, D>& ker, const NeighbourSettings& s, Index n) {
+  NeighbourList<D> nl;
+  nl.h = s.h;
+  nl.radius = ker.radius();
+  nl.selfW = ker.W(0.0);
+  nl.kernel = s.kernel;
+  nl.offset.assign(size_t(n) + 1, 0);
+  return nl;
+}
+
+template <int D> void allocateGeometry(NeighbourList<D>& nl) {
+  const Index np = nl.offset.back();
+  nl.rij.resize(D, np);
+  nl.w.resize(np);
+  nl.gradWFactor.resize(np);
+}
+
+template <int D, class K> NeighbourList<D> fromPattern(PairPattern pat, const ParticleCloud<D>& cloud, const Box<D>& box, const NeighbourSettings& s) {
+  const KernelEval<K, D> ker(s.h);
+  const Index n = cloud.size();
+  NeighbourList<D> nl = emptyList<D, K>(ker, s, n);
+  nl.offset = std::move(pat.offset);
+  nl.neighbour = std::move(pat.neighbour);
+  nl.searchedRows = std::move(pat.searchedRows);
+  allocateGeometry(nl);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    const Vec<D> xi = cloud.x(i);
+    for (Index p = nl.offset[size_t(i)]; p < nl.offset[size_t(i) + 1]; ++p)
+      writePair<D, K>(nl, p, minimumImage<D>(xi, cloud.x(nl.neighbour[size_t(p)]), box), ker);
+  }
+  return nl;
+}
+
+template <int D, class K>
+NeighbourList<D> filter(const PairPattern& candidates, const ParticleCloud<D>& cloud, const Box<D>& box, const NeighbourSettings& s) {
+  const KernelEval<K, D> ker(s.h);
+  const Index n = cloud.size();
+  const double radius2 = ker.radius() * ker.radius();
+  NeighbourList<D> nl = emptyList<D, K>(ker, s, n);
+  nl.searchedRows = candidates.searchedRows;
+  // two passes over the candidates: the rows' sizes, then the pairs (the same test, |r_ij|^2 < radius^2, on the
+  // same minimum-image vector as the search, so the kept pairs are those a search would find)
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    const Vec<D> xi = cloud.x(i);
+    Index kept = 0;
+    for (Index p = candidates.offset[size_t(i)]; p < candidates.offset[size_t(i) + 1]; ++p)
+      kept += minimumImage<D>(xi, cloud.x(candidates.neighbour[size_t(p)]), box).squaredNorm() < radius2;
+    nl.offset[size_t(i) + 1] = kept;
+  }
+  for (Index i = 0; i < n; ++i) nl.offset[size_t(i) + 1] += nl.offset[size_t(i)];
+  nl.neighbour.resize(size_t(nl.offset.back()));
+  allocateGeometry(nl);
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    const Vec<D> xi = cloud.x(i);
+    Index q = nl.offset[size_t(i)];
+    for (Index p = candidates.offset[size_t(i)]; p < candidates.offset[size_t(i) + 1]; ++p) {
+      const int j = candidates.neighbour[size_t(p)];
+      const Vec<D> rij = minimumImage<D>(xi, cloud.x(j), box);
+      if (!(rij.squaredNorm() < radius2)) continue;
+      nl.neighbour[size_t(q)] = j;
+      writePair<D, K>(nl, q++, rij, ker);
+    }
   }
   return nl;
 }
@@ -115,25 +181,35 @@ NeighbourList<D> build(const ParticleCloud<D>& cloud, const Box<D>& box, const S
 } // namespace
 
 template <int D>
+PairPattern searchPairs(const ParticleCloud<D>& cloud, const Box<D>& box, double radius, NeighbourBackend backend,
+                        const std::vector<char>* rows, Index expectedPairs) {
+  if (!(radius > 0)) throw UserError("search radius must be positive");
+  checkPeriodicLength(box, radius);
+  if (backend == NeighbourBackend::KdTree) return search<D>(cloud, KdTreeSearch<D>(cloud, box, radius), rows, expectedPairs);
+  return search<D>(cloud, CellListSearch<D>(cloud, box, radius), rows, expectedPairs);
+}
+
+template <int D>
 NeighbourList<D> buildNeighbourList(const ParticleCloud<D>& cloud, const Box<D>& box, const NeighbourSettings& s) {
   if (!(s.h > 0)) throw UserError("smoothing length must be positive");
-  const double radius = kernelSupport(s.kernel) * s.h;
-  for (int k = 0; k < D; ++k)
-    if (box.periodic[k] && !(box.hi[k] - box.lo[k] > 2 * radius))
-      throw UserError("periodic length in direction " + std::to_string(k) + " must exceed twice the support radius " +
-                      std::to_string(radius));
-  return withKernel(s.kernel, [&](auto kernelTag) {
-    using K = decltype(kernelTag);
-    if (s.backend == NeighbourBackend::KdTree) {
-      KdTreeSearch<D> search(cloud, box, radius);
-      return build<D, KdTreeSearch<D>, K>(cloud, box, search, s);
-    }
-    CellListSearch<D> search(cloud, box, radius);
-    return build<D, CellListSearch<D>, K>(cloud, box, search, s);
-  });
+  PairPattern pat = searchPairs<D>(cloud, box, kernelSupport(s.kernel) * s.h, s.backend, s.rows, s.expectedPairs);
+  return withKernel(s.kernel, [&](auto kernelTag) { return fromPattern<D, decltype(kernelTag)>(std::move(pat), cloud, box, s); });
+}
+
+template <int D>
+NeighbourList<D> filterNeighbourList(const PairPattern& candidates, const ParticleCloud<D>& cloud, const Box<D>& box,
+                                     const NeighbourSettings& s) {
+  if (!(s.h > 0)) throw UserError("smoothing length must be positive");
+  SPH_CHECK(Index(candidates.offset.size()) == cloud.size() + 1, "candidate pattern of " << candidates.offset.size() - 1
+                                                                 << " rows for " << cloud.size() << " particles");
+  return withKernel(s.kernel, [&](auto kernelTag) { return filter<D, decltype(kernelTag)>(candidates, cloud, box, s); });
 }
 
 template NeighbourList<2> buildNeighbourList<2>(const ParticleCloud<2>&, const Box<2>&, const NeighbourSettings&);
 template NeighbourList<3> buildNeighbourList<3>(const ParticleCloud<3>&, const Box<3>&, const NeighbourSettings&);
+template PairPattern searchPairs<2>(const ParticleCloud<2>&, const Box<2>&, double, NeighbourBackend, const std::vector<char>*, Index);
+template PairPattern searchPairs<3>(const ParticleCloud<3>&, const Box<3>&, double, NeighbourBackend, const std::vector<char>*, Index);
+template NeighbourList<2> filterNeighbourList<2>(const PairPattern&, const ParticleCloud<2>&, const Box<2>&, const NeighbourSettings&);
+template NeighbourList<3> filterNeighbourList<3>(const PairPattern&, const ParticleCloud<3>&, const Box<3>&, const NeighbourSettings&);
 
 } // namespace sph

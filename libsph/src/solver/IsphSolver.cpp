@@ -246,6 +246,7 @@ template <int D> void IsphSolver<D>::useOrder(std::vector<Index> order) {
     for (size_t q = 0; q < im.wallSlots[j].size(); ++q) im.wallAcceleration[im.wallSlots[j][q]] = im.wallPoints[j].acceleration[q];
   }
   im.preconditionerAge = std::max<long>(im.preconditionerAge, s_.ppePreconditionerInterval); // rows reordered
+  if (im.neighbourCandidates) im.neighbourCandidates->invalidate();
 }
 
 template <int D> typename IsphSolver<D>::CarriedState IsphSolver<D>::carriedState() const {

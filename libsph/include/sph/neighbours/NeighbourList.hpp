@@ -76,6 +76,26 @@ public:
   KernelType kernel = KernelType::WendlandC2;
 };
 
+// The CSR pattern of the pairs within a radius, rows sorted by j, without their geometry.
+struct PairPattern {
+  std::vector<Index> offset;      // N + 1
+  std::vector<int> neighbour;     // j per pair
+  std::vector<char> searchedRows; // empty: every row was searched
+  Index pairCount() const { return offset.empty() ? 0 : offset.back(); }
+};
+
+// The pairs of the searched rows (rows: as NeighbourSettings::rows) with |r_ij| < radius, by either backend.
+template <int D>
+PairPattern searchPairs(const ParticleCloud<D>& cloud, const Box<D>& box, double radius, NeighbourBackend backend,
+                        const std::vector<char>* rows = nullptr, Index expectedPairs = 0);
+
+// The list of the cloud from candidate pairs that include every pair within the support radius (a search with a
+// wider radius, at positions close enough: sph/neighbours/VerletList.hpp): the candidates within the radius, with
+// their geometry. The same list, bit for bit, as buildNeighbourList with the candidates' row mask.
+template <int D>
+NeighbourList<D> filterNeighbourList(const PairPattern& candidates, const ParticleCloud<D>& cloud, const Box<D>& box,
+                                     const NeighbourSettings& s);
+
 // Build the list for all particles of the cloud. Periodic directions of `box` are wrapped (minimum image);
 // a periodic length must exceed twice the support radius.
 template <int D>

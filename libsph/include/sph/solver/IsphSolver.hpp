@@ -110,6 +110,7 @@ struct StepInfo {
   bool ppeConverged = true;
   Index illConditionedRows = 0;
   Index wallReflections = 0; // fluid particles put back inside after crossing a wall face
+  bool neighbourSearch = true; // this step's neighbour list came from a new search (not the kept Verlet list)
   std::vector<int> neighbourCount; // per particle: neighbours in this step's list (for the health guard)
   StepTimings timings;
 };

@@ -14,6 +14,7 @@
 #pragma once
 #include "sph/boundary/BoundaryCondition.hpp"
 #include "sph/linalg/PressurePreconditioner.hpp"
+#include "sph/neighbours/VerletList.hpp"
 #include "sph/operators/Operator.hpp"
 #include "sph/operators/PointInterpolation.hpp"
 #include "sph/operators/Stencil.hpp"
@@ -45,6 +46,7 @@ template <int D> struct SolverState {
   std::unique_ptr<PressurePreconditioner> preconditioner; // refreshed every ppePreconditionerInterval steps
   long preconditionerAge = 1 << 30;
   Index lastPairCount = 0;          // the last neighbour list's pairs (its size hint for the next one)
+  std::unique_ptr<VerletList<D>> neighbourCandidates; // the neighbour module's Verlet list (invalidated by a new order)
   int preconditionerIterations = 0; // iterations of the first solve after the last refresh
 };
 
