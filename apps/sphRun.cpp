@@ -23,6 +23,7 @@
 #include "sph/case/StopRequest.hpp"
 #include "sph/formats/VtkWriter.hpp"
 #include "sph/plugin/PluginLoader.hpp"
+#include "sph/app/DiffusionCase.hpp"
 #include "sph/app/IsphCase.hpp"
 #include "sph/app/CaseLibraries.hpp"
 
@@ -169,6 +170,7 @@ std::vector<std::pair<Located<std::string>, OperatorKind>> namedModels(const Cas
                                                                {c.schemes.laplacian, OperatorKind::Laplacian}};
   if (!c.schemes.viscousLaplacian.value.empty()) m.push_back({c.schemes.viscousLaplacian, OperatorKind::Laplacian});
   m.push_back({c.schemes.interpolation, OperatorKind::Interpolation});
+  if (c.control.application == Application::Diffusion) m.push_back({c.schemes.hessian, OperatorKind::Hessian});
   for (const auto& t : c.schemes.operators) m.push_back({t.model, t.kind});
   return m;
 }
@@ -224,6 +226,11 @@ void logModules(const Case& c, const PluginLoader& loader, const Registry& regis
     model("interpolation", c.schemes.interpolation.value, OperatorKind::Interpolation);
     log << "  shifting: " << (c.solver.flag("shifting.enabled") ? "on" : "off") << ", viscosity " << c.physics.viscosity
         << ", sample lines " << c.sample.lines.size() << "\n";
+  } else if (c.control.application == Application::Diffusion) {
+    const bool hessianForm = c.diffusion.choice("form") == "hessian";
+    if (hessianForm) model("hessian", c.schemes.hessian.value, OperatorKind::Hessian);
+    model("gradient", c.schemes.gradient.value, OperatorKind::Gradient);
+    log << "  diffusion: form " << c.diffusion.choice("form") << ", time scheme " << c.diffusion.choice("timeScheme") << "\n";
   } else {
     for (size_t k = 0; k < c.schemes.operators.size(); ++k) {
       const OperatorTask& t = c.schemes.operators[k];
@@ -357,6 +364,8 @@ int run(const Options& o) {
     const auto started = fs::file_time_type::clock::now();
     runIsphCase(c, registry, ro);
     plotDeviation(c, started);
+  } else if (c.control.application == Application::Diffusion) {
+    runDiffusionCase(c, registry, ro);
   } else {
     runOperatorPipeline(c, registry, ro);
   }

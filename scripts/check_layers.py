@@ -29,7 +29,7 @@ BELOW = {
     "verify": {"core", "kernels", "neighbours", "operators", "plugin"},
     "solver": {"core", "kernels", "neighbours", "operators", "plugin", "boundary", "linalg"},
     "case": {"core", "kernels", "neighbours", "operators", "plugin", "boundary", "linalg", "formats"},
-    "app": {"core", "kernels", "neighbours", "operators", "plugin", "boundary", "linalg", "formats", "solver", "case"},
+    "app": {"core", "kernels", "neighbours", "operators", "plugin", "boundary", "linalg", "formats", "verify", "solver", "case"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+[<"]([^">]+)[">]')
 

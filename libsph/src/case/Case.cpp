@@ -31,7 +31,9 @@ const SelectionTable<Application>& applicationTable() {
       "application", {{{"operators", "evaluate operator models on a particle set (schemes.operators; OperatorPipeline.hpp)", {}},
                        Application::Operators},
                       {{"isph", "incompressible SPH by projection, from the step modules (IsphSolver.hpp, IsphCase.hpp)", {}},
-                       Application::Isph}});
+                       Application::Isph},
+                      {{"diffusion", "anisotropic diffusion d phi / dt = div(K grad phi) + s (DiffusionCase.hpp)", {}},
+                       Application::Diffusion}});
   return t;
 }
 namespace {
@@ -61,6 +63,7 @@ constexpr const char* kGeometryFile = "constant/geometry.yaml";
 constexpr const char* kPhysicsFile = "constant/physics.yaml";
 constexpr const char* kSolverFile = "system/solver.yaml";
 constexpr const char* kSampleFile = "system/sample.yaml";
+constexpr const char* kDiffusionFile = "system/diffusion.yaml";
 
 template <class E> E enumIndex(const std::vector<std::string>& names, const std::string& s, E fallback) {
   const auto it = std::find(names.begin(), names.end(), s);
@@ -106,10 +109,10 @@ Schema controlSchema() {
       .optional("steps", Spec::integer().atLeast(1), "steps between checkpoints (default: none)")
       .optional("keep", Spec::integer().atLeast(1), 3, "how many of the newest checkpoints are kept");
   Schema s;
-  s.optional("application", Spec::oneOf(applicationNames()), "operators", "what to run: operator evaluation or the ISPH solver")
+  s.optional("application", Spec::oneOf(applicationNames()), "operators", "what to run: operator evaluation, the ISPH solver or anisotropic diffusion")
       .required("dimension", Spec::integer().atLeast(2).atMost(3), "space dimension, 2 or 3")
       .optional("startTime", Spec::number(), 0.0, "start time")
-      .optional("endTime", Spec::number(), "end time, >= startTime (default: startTime; required for isph)")
+      .optional("endTime", Spec::number(), "end time, >= startTime (default: startTime; required for isph and diffusion)")
       .optional("deltaT", Spec::number().greaterThan(0), "fixed time step (default: from cfl)")
       .optional("cfl", Spec::number().greaterThan(0).atMost(1), 0.2, "CFL number for the adaptive time step")
       .optional("writeInterval", Spec::number().greaterThan(0), "time between outputs (default: end only)")
@@ -137,6 +140,7 @@ Schema schemesSchema() {
       .optional("laplacian", Spec::string(), "FULL_INVERSE2", "Laplacian model")
       .optional("interpolation", Spec::string(), "SHEPARD", "interpolation model")
       .optional("viscousLaplacian", Spec::string(), "Laplacian model of the viscous term (isph; default: laplacian)")
+      .optional("hessian", Spec::string(), "FULL_INVERSE2_HESSIAN", "Hessian model of K : grad grad phi (diffusion)")
       .optional("laplacianParameters", Spec::dictOf(Spec::number()),
                 "parameters of the Laplacian model (isph; name: number; the viscous term's too unless viscousLaplacian is given)")
       .optional("viscousLaplacianParameters", Spec::dictOf(Spec::number()),
@@ -270,6 +274,16 @@ Schema physicsSchema(int dim) {
   else s.optional("bodyForce", Spec::listOf(Spec::number()), "body force");
   s.optional("fields", Spec::dictOf(Spec::mapping(field)), YAML::Node(YAML::NodeType::Map),
              "initial / analytic fields: name -> {expression}");
+  Schema diffusivity;
+  for (const std::string& k : {"xx", "yy", "zz", "xy", "yz", "zx"})
+    diffusivity.optional(k, Spec::any().check(expressionCheck(dim)), "K_" + k + " (expression in x, y, z; default 0)");
+  Schema condition;
+  condition.required("type", Spec::oneOf({"dirichlet", "neumann"}), "dirichlet: phi = value; neumann: d phi / dn = value")
+      .required("value", Spec::any().check(expressionCheck(dim)), "expression in x, y, z, t");
+  s.optional("diffusivity", Spec::mapping(diffusivity), "diffusion: the symmetric tensor K, component -> expression")
+      .optional("source", Spec::any().check(expressionCheck(dim)), "0", "diffusion: source s(x, y, z, t)")
+      .optional("boundaryConditions", Spec::dictOf(Spec::mapping(condition)),
+                "diffusion: boundary marker name -> {type, value}; every boundary marker needs one");
   return s;
 }
 
@@ -394,8 +408,9 @@ void extractControl(MapView m, ControlSettings& c, Errors& errors) {
   c.startTime = m.num("startTime", 0.0);
   const auto end = m.optNum("endTime");
   if (!m.has("endTime")) {
-    if (c.application == Application::Isph)
-      errors.emplace_back(m.where("endTime"), "missing required key 'endTime'", "required by application isph");
+    if (c.application == Application::Isph || c.application == Application::Diffusion)
+      errors.emplace_back(m.where("endTime"), "missing required key 'endTime'",
+                          "required by application " + applicationTable().nameOf(c.application));
     c.endTime = c.startTime;
     if (m.node.IsMap()) m.node["endTime"] = yaml::numberNode(c.startTime); // (not a mapping: reported)
   } else if (end) {
@@ -449,6 +464,7 @@ void extractSchemes(MapView m, SchemeSettings& s, Errors& errors) {
   s.laplacian = m.located("laplacian", "FULL_INVERSE2");
   s.interpolation = m.located("interpolation", "SHEPARD");
   s.viscousLaplacian = m.located("viscousLaplacian", "");
+  s.hessian = m.located("hessian", "FULL_INVERSE2_HESSIAN");
   s.laplacianParameters = readModelParameters(m.get("laplacianParameters"));
   s.laplacianParametersWhere = m.where("laplacianParameters");
   s.viscousLaplacianParameters = readModelParameters(m.get("viscousLaplacianParameters"));
@@ -720,11 +736,52 @@ void extractPhysics(MapView m, int dim, PhysicsSettings& p) {
   p.bodyForce = m.nums("bodyForce");
   if (p.bodyForce.empty() && dim) p.bodyForce.assign(size_t(dim), 0.0);
   const YAML::Node fields = m.get("fields");
-  if (!fields.IsMap()) return;
-  for (auto it = fields.begin(); it != fields.end(); ++it) {
-    const MapView f{it->second, m.file, m.keyOf("fields") + "." + it->first.Scalar()};
-    p.fields.push_back(readExpression(f, it->first.Scalar(), "expression"));
+  if (fields.IsMap())
+    for (auto it = fields.begin(); it != fields.end(); ++it) {
+      const MapView f{it->second, m.file, m.keyOf("fields") + "." + it->first.Scalar()};
+      p.fields.push_back(readExpression(f, it->first.Scalar(), "expression"));
+    }
+  if (m.has("diffusivity") && dim) {
+    const MapView k = m.sub("diffusivity");
+    p.diffusivityWhere = m.where("diffusivity");
+    for (const auto& name : componentNames(OperatorKind::Hessian, dim)) {
+      const std::string c = name.substr(1); // "dxx" -> "xx"
+      p.diffusivity.push_back(k.has(c) ? readExpression(k, "K_" + c, c) : FieldExpression{"K_" + c, false, {{"0", k.where(c)}}});
+    }
   }
+  p.source = m.has("source") ? readExpression(m, "source", "source") : FieldExpression{"source", false, {{"0", m.where("source")}}};
+  const YAML::Node bcs = m.get("boundaryConditions");
+  if (bcs.IsMap())
+    for (auto it = bcs.begin(); it != bcs.end(); ++it) {
+      const MapView b{it->second, m.file, m.keyOf("boundaryConditions") + "." + it->first.Scalar()};
+      ScalarBoundaryCondition bc;
+      bc.marker = it->first.Scalar();
+      bc.dirichlet = b.str("type", "dirichlet") == "dirichlet";
+      bc.value = readExpression(b, bc.marker, "value");
+      bc.where = yaml::locate(it->first, m.file, b.key);
+      p.boundaryConditions.push_back(std::move(bc));
+    }
+}
+
+// application diffusion: the initial field phi, K, and a condition for every boundary marker (and a marker for every
+// condition).
+void checkDiffusionCase(Case& c, Errors& errors) {
+  const ErrorLocation physicsFile{c.path(kPhysicsFile), 0, 0, {}};
+  if (std::none_of(c.physics.fields.begin(), c.physics.fields.end(), [](const FieldExpression& f) { return f.name == "phi" && !f.isVector; }))
+    errors.emplace_back(physicsFile, "application diffusion needs the initial field: fields.phi.expression", "a scalar expression in x, y, z");
+  if (c.physics.diffusivity.empty())
+    errors.emplace_back(physicsFile, "application diffusion needs the diffusivity K: diffusivity: {xx: ..., yy: ..., xy: ...}");
+  for (auto& bc : c.physics.boundaryConditions) {
+    auto m = std::find_if(c.geometry.markers.begin(), c.geometry.markers.end(), [&](const Marker& k) { return k.name == bc.marker; });
+    if (m == c.geometry.markers.end() || m->isFluid())
+      errors.emplace_back(bc.where, "no boundary marker '" + bc.marker + "' in constant/geometry.yaml", "a boundary condition names a marker that is not fluid");
+    else bc.markerId = m->id;
+  }
+  for (const auto& m : c.geometry.markers)
+    if (!m.isFluid() &&
+        std::none_of(c.physics.boundaryConditions.begin(), c.physics.boundaryConditions.end(), [&](const auto& bc) { return bc.marker == m.name; }))
+      errors.emplace_back(m.where, "boundary marker '" + m.name + "' has no condition",
+                          "give it one in constant/physics.yaml: boundaryConditions: {" + m.name + ": {type: dirichlet, value: ...}}");
 }
 
 void extractSample(MapView m, const std::string& caseDir, SampleSettings& s, Errors& errors) {
@@ -865,12 +922,16 @@ Case loadCase(const std::string& dir, const LibraryLoader& loadLibraries) {
   auto sample = loadFile(kSampleFile, "sample", sampleSchema(dim), false, nullptr);
   if (sample) extractSample({*sample, c.path(kSampleFile), "sample"}, dir, c.sample, errors);
 
+  auto diffusion = loadFile(kDiffusionFile, kDiffusionSection, yaml::parameterSchema(kDiffusionSection), false, nullptr);
+  c.diffusion = diffusion ? yaml::readParameters(*diffusion, kDiffusionSection) : ParameterValues::defaults(kDiffusionSection);
+  if (c.control.application == Application::Diffusion && geometry && dim) checkDiffusionCase(c, errors);
+
   YAML::Emitter out;
   out << YAML::Comment("resolved configuration of case " + dir + " (defaults filled in)") << YAML::Newline;
   out << YAML::BeginMap;
   const std::pair<const char*, std::optional<YAML::Node>*> docs[] = {
       {"controlDict", &control}, {"schemes", &schemes}, {"geometry", &geometry},
-      {"physics", &physics},     {"solver", &solver},   {"sample", &sample}};
+      {"physics", &physics},     {"solver", &solver},   {"sample", &sample}, {"diffusion", &diffusion}};
   for (const auto& [name, doc] : docs)
     if (*doc) out << YAML::Key << name << YAML::Value << **doc;
   out << YAML::EndMap;
@@ -887,10 +948,11 @@ std::string describeCaseFiles() {
                                                   {kGeometryFile, geometrySchema(0)},
                                                   {kPhysicsFile, physicsSchema(0)},
                                                   {kSolverFile, yaml::parameterSchema(kSolverSection)},
-                                                  {kSampleFile, sampleSchema(0)}};
+                                                  {kSampleFile, sampleSchema(0)},
+                                                  {kDiffusionFile, yaml::parameterSchema(kDiffusionSection)}};
   for (const auto& [file, schema] : files) {
     const std::string f = file;
-    os << file << (f == kPhysicsFile || f == kSolverFile || f == kSampleFile ? " (optional)" : "") << ":\n";
+    os << file << (f == kPhysicsFile || f == kSolverFile || f == kSampleFile || f == kDiffusionFile ? " (optional)" : "") << ":\n";
     schema.describe(os, 2);
   }
   return os.str();

@@ -6,6 +6,7 @@
 //   constant/physics.yaml     density, viscosity, body force, initial fields (optional)
 //   system/solver.yaml        ISPH solver controls: PPE, shifting, time-step limits (optional)
 //   system/sample.yaml        line probes with optional reference data (optional)
+//   system/diffusion.yaml     diffusion controls: form, time scheme, linear solver (optional; application diffusion)
 //
 // loadCase() validates every file against its schema (sph/formats/YamlSchema.hpp), checks cross-key and
 // cross-file rules (endTime >= startTime, region markers defined, geometry non-empty, ...) and throws one
@@ -40,8 +41,8 @@ template <class T> struct Located {
   ErrorLocation where;
 };
 
-enum class Application { Operators, Isph };
-const SelectionTable<Application>& applicationTable(); // by name: "operators", "isph"
+enum class Application { Operators, Isph, Diffusion };
+const SelectionTable<Application>& applicationTable(); // by name: "operators", "isph", "diffusion"
 std::vector<std::string> applicationNames();
 
 // system/controlDict.yaml
@@ -85,6 +86,7 @@ struct SchemeSettings {
   Located<std::string> laplacian{"FULL_INVERSE2", {}};
   Located<std::string> interpolation{"SHEPARD", {}};
   Located<std::string> viscousLaplacian{"", {}}; // empty: same as laplacian
+  Located<std::string> hessian{"FULL_INVERSE2_HESSIAN", {}}; // diffusion: the Hessian of K : grad grad phi
   // isph: parameters of the PPE Laplacian model and of the viscous one (the PPE's when viscousLaplacian is not given)
   ParameterSet laplacianParameters, viscousLaplacianParameters;
   ErrorLocation laplacianParametersWhere, viscousLaplacianParametersWhere;
@@ -153,12 +155,29 @@ struct FieldExpression {
   std::vector<Located<std::string>> components;
 };
 
+// constant/physics.yaml `boundaryConditions` (application diffusion): what a boundary marker's particles hold.
+//   dirichlet  phi = value(x, y, z, t) at the particle;
+//   neumann    d phi / dn = value at its boundary point, n the outward normal: the particle's row ties it to the
+//              value at its mirror point, phi_w - phi(m) = value |x_w - m| (as the PPE ties its walls).
+struct ScalarBoundaryCondition {
+  std::string marker;
+  int markerId = 0;
+  bool dirichlet = true;
+  FieldExpression value;
+  ErrorLocation where;
+};
 // constant/physics.yaml
 struct PhysicsSettings {
   double density = 1.0;
   double viscosity = 0.0;
   std::vector<double> bodyForce; // D entries
   std::vector<FieldExpression> fields;
+  // application diffusion: K's components (expressions in x, y, z) in the order of the Hessian components (xx, yy,
+  // xy | xx, yy, zz, xy, yz, zx); the source s(x, y, z, t); the boundary markers' conditions
+  std::vector<FieldExpression> diffusivity;
+  ErrorLocation diffusivityWhere;
+  FieldExpression source;
+  std::vector<ScalarBoundaryCondition> boundaryConditions;
 };
 
 // system/solver.yaml (optional; used by application: isph): its keys are declared by the parts of the solver that
@@ -196,8 +215,9 @@ struct Case {
   GeometrySettings geometry;
   PhysicsSettings physics;
   ParameterValues solver; // system/solver.yaml, e.g. solver.number("ppe.tolerance")
+  ParameterValues diffusion; // system/diffusion.yaml, e.g. diffusion.choice("timeScheme")
   SampleSettings sample;
-  std::string resolvedConfig; // YAML text: {controlDict, schemes, geometry, physics, solver, sample}
+  std::string resolvedConfig; // YAML text: {controlDict, schemes, geometry, physics, solver, sample, diffusion}
 
   int dimension() const { return control.dimension; }
   double spacing() const { return geometry.spacing; }

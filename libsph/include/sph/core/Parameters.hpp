@@ -19,7 +19,8 @@
 
 namespace sph {
 
-inline constexpr const char* kSolverSection = "solver"; // system/solver.yaml
+inline constexpr const char* kSolverSection = "solver";       // system/solver.yaml
+inline constexpr const char* kDiffusionSection = "diffusion"; // system/diffusion.yaml
 
 // Allowed interval of a number or integer (open or closed at each end; unbounded by default).
 struct ParameterRange {

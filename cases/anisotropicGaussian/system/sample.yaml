@@ -1,0 +1,4 @@
+analytic:
+  - name: phi_error
+    field: phi
+    expression: sqrt(0.0004/((0.02+1.2*t)^2-0.64*t^2))*exp(-0.5*((0.02+1.2*t)*(x^2+y^2)+1.6*t*x*y)/((0.02+1.2*t)^2-0.64*t^2))
