@@ -52,7 +52,7 @@ TEST(PressurePreconditioner, EachConvergesMuchFasterThanNone) {
   // ILU(0) improves the 5-point Poisson condition number only by a constant factor (measured: 41 vs 85
   // iterations at 64 x 64); ILUT and AMG by much more.
   for (const auto& [name, factor] :
-       {std::pair{"ilu0", 1.5}, std::pair{"ilut", 3.0}, std::pair{"amg", 3.0}, std::pair{"twoLevel", 2.0}}) {
+       {std::pair{"ilu0", 1.5}, std::pair{"ilut", 3.0}, std::pair{"amg", 3.0}, std::pair{"amgStandard", 3.0}, std::pair{"twoLevel", 2.0}}) {
     auto pre = makePressurePreconditioner(name, 0);
     EXPECT_EQ(pre->name(), name);
     EXPECT_LT(factor * iterationsWith(*pre, 64), plain) << name << " vs " << plain << " unpreconditioned";

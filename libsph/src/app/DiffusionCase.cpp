@@ -181,7 +181,7 @@ template <int D> DiffusionProblem<D> buildProblem(const Case& c, const Registry&
     log << "diffusion: " << hessian.stats.illConditioned << " Hessian rows ill-conditioned (" << hessian.stats.fallbackRows
         << " by the fallback)\n";
 
-  // Neumann ties: phi_w - phi(m) = value |x_w - m|, phi(m) interpolated from the fluid (linear-exact MLS)
+  // Neumann ties: phi_w - phi(m) = value |x_w - m|, phi(m) interpolated from the fluid (quadratic MLS)
   P.neumannLength = Eigen::VectorXd::Zero(P.n);
   P.neumannTies.resize(P.n, P.n);
   if (neumann > 0) {
@@ -198,7 +198,9 @@ template <int D> DiffusionProblem<D> buildProblem(const Case& c, const Registry&
       mirrors.push_back(m);
       P.neumannLength[i] = (P.cloud.x(i) - m).norm();
     }
-    const auto psi = buildPointInterpolation<D>(P.cloud, box, P.fluid, mirrors, c.schemes.kernel, c.smoothingLength());
+    // quadratic MLS: the tie's error is the interpolation's over |x_w - m| = O(dx), so a linear interpolation
+    // (O(dx^2)) would make the flux, and the solution, first order
+    const auto psi = buildPointInterpolation<D>(P.cloud, box, P.fluid, mirrors, c.schemes.kernel, c.smoothingLength(), 2);
     std::vector<Eigen::Triplet<double>> t3;
     for (size_t r = 0; r < rows.size(); ++r) {
       t3.emplace_back(rows[r], rows[r], 1.0);
@@ -282,8 +284,12 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   if (scheme != TimeScheme::Steady)
     log << ", dt " << dtWanted << " (explicit bound 2 / max_i sum_j |A_ij| = " << dtStable << "), to t = " << tEnd;
   log << "\n";
-  if (scheme == TimeScheme::Explicit && dtWanted > dtStable)
-    log << "diffusion: warning: dt is " << dtWanted / dtStable << " times the explicit bound; the run may be unstable\n";
+  if (scheme == TimeScheme::Explicit && dtWanted > dtStable * (1 + 1e-12))
+    throw UserError(c.control.deltaT ? ErrorLocation{c.path("system/controlDict.yaml"), 0, 0, "deltaT"}
+                                     : ErrorLocation{c.path("system/diffusion.yaml"), 0, 0, "diffusionNumber"},
+                    "the explicit scheme's dt " + formatNumber(dtWanted) + " is beyond its stability bound 2 / max_i sum_j |A_ij| = " +
+                        formatNumber(dtStable),
+                    "lower deltaT or diffusionNumber (at most 1), or choose timeScheme crankNicolson or backwardEuler");
 
   const std::string caseName = fs::path(c.dir).lexically_normal().filename().string().empty()
                                    ? fs::path(c.dir).lexically_normal().parent_path().filename().string()

@@ -97,7 +97,8 @@ const hypre_CSRMatrix* serialBlock(hypre_ParCSRMatrix* M) {
 
 class BoomerAmgPreconditioner final : public PressurePreconditioner {
 public:
-  BoomerAmgPreconditioner() { ensureMpiAndHypre(); }
+  // aggressive: one level of aggressive coarsening (amg) or none (amgStandard)
+  explicit BoomerAmgPreconditioner(bool aggressive) : aggressive_(aggressive) { ensureMpiAndHypre(); }
 
   // hypre's set-up on the shifted copy of A; its coarse levels and interpolations are copied out, and everything
   // hypre allocated is freed before the solves.
@@ -128,7 +129,9 @@ public:
     // One level of aggressive coarsening: a smaller hierarchy (the peak resident set of an ISPH step at 1e6 fell
     // from 2,175 to 2,018 B per particle) for the same step time (2.39 against 2.38 s, GMRES to 1e-8), though it
     // takes more iterations (5.8 against 4.6 per step).
-    HYPRE_BoomerAMGSetAggNumLevels(amg, 1);
+    // Without it (amgStandard) the strongly anisotropic diffusion matrix of cases/anisotropicSteady (ratio 1000) took
+    // 20 / 26 GMRES iterations at 1e4 / 1e5 unknowns against 51 / 84 (docs/results/anisotropicSteady.md).
+    HYPRE_BoomerAMGSetAggNumLevels(amg, aggressive_ ? 1 : 0);
     HYPRE_BoomerAMGSetup(amg, reinterpret_cast<HYPRE_ParCSRMatrix>(shifted), par[0], par[1]);
     auto* data = reinterpret_cast<hypre_ParAMGData*>(amg);
     const int levels = hypre_ParAMGDataNumLevels(data);
@@ -156,15 +159,17 @@ public:
     return cycle_->apply(r);
   }
 
-  std::string name() const override { return "amg"; }
+  std::string name() const override { return aggressive_ ? "amg" : "amgStandard"; }
 
 private:
+  bool aggressive_;
   std::unique_ptr<ParallelVCycle> cycle_;
 };
 } // namespace
 
-std::unique_ptr<PressurePreconditioner> makeBoomerAmgPreconditioner() {
-  return std::make_unique<BoomerAmgPreconditioner>();
+std::unique_ptr<PressurePreconditioner> makeBoomerAmgPreconditioner() { return std::make_unique<BoomerAmgPreconditioner>(true); }
+std::unique_ptr<PressurePreconditioner> makeStandardBoomerAmgPreconditioner() {
+  return std::make_unique<BoomerAmgPreconditioner>(false);
 }
 
 } // namespace sph

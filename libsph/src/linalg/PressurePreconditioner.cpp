@@ -12,6 +12,9 @@ const SelectionTable<PreconditionerFactory>& pressurePreconditionerTable() {
        {{"ilut", "Eigen IncompleteLUT (IlutPreconditioner.cpp)", {}}, makeIlutPreconditioner},
        {{"amg", "algebraic multigrid: hypre BoomerAMG's hierarchy, libsph's threaded V-cycle (BoomerAmgPreconditioner.cpp)", {}},
         makeBoomerAmgPreconditioner},
+       {{"amgStandard", "amg without the level of aggressive coarsening: a larger hierarchy, fewer iterations on strongly "
+                        "anisotropic operators (cases/anisotropicSteady)", {}},
+        makeStandardBoomerAmgPreconditioner},
        {{"twoLevel", "ilu0 plus a coarse correction on aggregates of ~25 rows (TwoLevelPreconditioner.cpp)", {}},
         makeTwoLevelPreconditioner}});
   return t;

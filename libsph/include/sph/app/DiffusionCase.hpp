@@ -14,7 +14,7 @@
 //   steady          -A phi = s, one solve (endTime is not used)
 // dt is controlDict.deltaT, or diffusionNumber * 2 / max_i sum_j |A_ij| (the Gershgorin bound of A's spectrum:
 // the explicit scheme's stability limit for diffusionNumber <= 1 when A's Gershgorin discs lie in the left half
-// plane), shortened to land on every write time. The implicit systems are solved by GMRES or BiCGSTAB with the
+// plane), shortened to land on every write time; an explicit dt beyond that bound is refused. The implicit systems are solved by GMRES or BiCGSTAB with the
 // PPE's preconditioners (ilu0, ilut, amg, twoLevel), set up once per dt.
 //
 // Output: VTK/<case>.pvd + .vtp (phi, and every field physics.fields evaluates at the write time, e.g. an exact

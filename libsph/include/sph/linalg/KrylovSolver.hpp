@@ -26,7 +26,7 @@ bool parseKrylovSolver(const std::string& s, KrylovSolver& k); // false for an u
 // Auto resolved for the preconditioner actually made (its name(): "ilu0", "amg", ...); other choices are kept.
 inline KrylovSolver resolveKrylovSolver(KrylovSolver k, const std::string& preconditioner) {
   if (k != KrylovSolver::Auto) return k;
-  return preconditioner == "amg" ? KrylovSolver::Gmres : KrylovSolver::Bicgstab;
+  return preconditioner == "amg" || preconditioner == "amgStandard" ? KrylovSolver::Gmres : KrylovSolver::Bicgstab;
 }
 
 } // namespace sph

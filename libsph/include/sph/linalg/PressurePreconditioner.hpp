@@ -22,6 +22,8 @@
 //         its cycle takes half of a 2-thread step). Between set-ups the finest level is the step's own matrix
 //         (useMatrix). ppe.solver auto takes GMRES with it. Its iteration count stays nearly flat in N, which is
 //         what the solve needs at 10^5..10^6 particles.
+//   amgStandard  amg without the aggressive coarsening of its first level: on the ratio-1000 anisotropic diffusion
+//         matrix of cases/anisotropicSteady, 20 / 26 GMRES iterations at 1e4 / 1e5 unknowns against amg's 51 / 84.
 //   twoLevel  ilu0 plus an additive coarse correction P A_c^-1 P^T on plain aggregates (TwoLevelPreconditioner.cpp):
 //         the smooth error ILU(0) reduces slowly is solved on ~N/25 unknowns by sparse LU. Re = 1000 cavity, GMRES at
 //         1e-2: 11.9 products per step against 16.7, 0.61-0.68 of ilu0's PPE time. Not chosen by auto: its coarse
@@ -83,6 +85,7 @@ std::unique_ptr<PressurePreconditioner> makePressurePreconditioner(const std::st
 std::unique_ptr<PressurePreconditioner> makeIlutPreconditioner();
 std::unique_ptr<PressurePreconditioner> makeIluZeroPreconditioner();
 std::unique_ptr<PressurePreconditioner> makeBoomerAmgPreconditioner();
+std::unique_ptr<PressurePreconditioner> makeStandardBoomerAmgPreconditioner();
 std::unique_ptr<PressurePreconditioner> makeTwoLevelPreconditioner();
 
 } // namespace sph

@@ -1,0 +1,2 @@
+analytic:
+  - {name: phi_error, field: phi, expression: sin(pi*x)*cos(pi*y/2)+x*y^2}

@@ -1,0 +1,32 @@
+"""Shared helper of the diffusion study scripts: copy a shipped case, run it, read its results."""
+import csv
+import os
+import shutil
+import subprocess
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.join(os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")), "bin", "sphRun")
+
+
+def copy_case(name, folder):
+    """cases/<name>'s system and constant folders into a fresh folder."""
+    if os.path.exists(folder):
+        shutil.rmtree(folder)
+    for part in ("system", "constant"):
+        shutil.copytree(os.path.join(ROOT, "cases", name, part), os.path.join(folder, part))
+
+
+def run_case(folder, threads=2):
+    """Run sphRun on the folder; None if it failed, else the last history row's error, the largest undershoot,
+    the iterations of the last solve and the timings."""
+    out = subprocess.run([BIN, "-case", folder, "-threads", str(threads), "--no-progress"], capture_output=True, text=True)
+    open(os.path.join(folder, "log.txt"), "w").write(out.stdout + out.stderr)
+    if out.returncode != 0:
+        return None
+    hist = list(csv.DictReader(open(os.path.join(folder, "postProcessing", "history.csv"))))
+    last = hist[-1]
+    t = {r["part"]: float(r["seconds"]) for r in csv.DictReader(open(os.path.join(folder, "postProcessing", "timings.csv")))}
+    return {"rms": float(last["phi_error_rms"]), "max": float(last["phi_error_max"]),
+            "undershoot": max(float(r["undershoot"]) for r in hist), "iterations": int(last["iterations"]),
+            "build": t["neighbours"] + t["stencils"] + t["matrix"], "solve": t["preconditioner"] + t["solve"],
+            "total": t["total"]}
