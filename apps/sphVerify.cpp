@@ -9,6 +9,7 @@
 // max error per model, quantity and region (all; interior and edge by the distance to the cloud's edge; the rows
 // each way of a composite model built), and writes them to DIR/points_summary.csv and the per-particle values and
 // errors to DIR/points.csv. --field replaces the sine field by any expression.
+#include "sph/operators/AnisotropicDiffusion.hpp"
 #include "sph/verify/AccuracyStudy.hpp"
 #include "sph/core/Expression.hpp"
 #include "sph/verify/CloudEdge.hpp"
@@ -62,6 +63,8 @@ const char* kUsage =
     "  --threads N           OpenMP threads (default: all)\n"
     "  --points FILE         evaluate on a CSV cloud (header x,y[,z][,volume]) instead of lattices\n"
     "  --field EXPR          the field to differentiate, a muparser expression in x, y, z\n"
+    "  --diffusivity K,...   Hessian models: also the quantity anisotropic = K : grad grad phi, K constant, given by\n"
+    "                        its D(D+1)/2 components Kxx,Kyy,Kxy (3D: Kxx,Kyy,Kzz,Kxy,Kyz,Kzx)\n"
     "                        (default sin(pi*x)*sin(pi*y)[*sin(pi*z)]; exact derivatives by 6th-order differences)\n"
     "  --edge-distance D     --points: the interior region lies at least D from the cloud's edge\n"
     "                        (default 3 support radii; the edge: particles of support fullness < 0.65)\n"
@@ -83,6 +86,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> plugins;
     bool plots = true;
     std::string points, fieldExpression;
+    std::vector<double> diffusivity;
     double edgeDistance = -1;
     ParameterSet params;
     for (int a = 1; a < argc; ++a) {
@@ -95,6 +99,7 @@ int main(int argc, char** argv) {
       else if (k == "--model") opt["--models"] = v;
       else if (k == "--points") points = v;
       else if (k == "--field") fieldExpression = v;
+      else if (k == "--diffusivity") diffusivity = parseNumbers<double>(k, v);
       else if (k == "--edge-distance") {
         edgeDistance = parseNumbers<double>(k, v).at(0);
         if (!(edgeDistance >= 0)) throw UserError("--edge-distance must be >= 0");
@@ -139,6 +144,15 @@ int main(int argc, char** argv) {
       if (!error.empty()) throw UserError("--field '" + fieldExpression + "': " + error);
     }
     if (edgeDistance >= 0 && points.empty()) throw UserError("--edge-distance applies to --points only");
+    if (!diffusivity.empty()) {
+      if (int(diffusivity.size()) != base.dim * (base.dim + 1) / 2)
+        throw UserError("--diffusivity needs " + std::to_string(base.dim * (base.dim + 1) / 2) + " numbers in " + std::to_string(base.dim) +
+                            "D, got " + std::to_string(diffusivity.size()),
+                        base.dim == 2 ? "Kxx,Kyy,Kxy" : "Kxx,Kyy,Kzz,Kxy,Kyz,Kzx");
+      if (std::none_of(models.begin(), models.end(), [](const ModelEntry* e) { return e->info.kind == OperatorKind::Hessian; }))
+        throw UserError("--diffusivity applies to Hessian models, and none is selected", "e.g. --models FULL_INVERSE2_HESSIAN");
+      base.diffusivity = diffusivity;
+    }
     const fs::path out = opt["--out"];
     fs::create_directories(out);
     if (!points.empty()) return runPoints(points, models, base, fieldExpression, edgeDistance, out);
@@ -284,30 +298,49 @@ int pointsImpl(const std::string& file, const std::vector<const ModelEntry*>& mo
   std::cout << "sphVerify --points " << file << ": " << cloud.size() << " particles, " << D << "D, h = " << nl.h
             << ", field " << field->describe() << "\n  interior: at least " << interiorFrom << " from the edge ("
             << interior << " particles); edge: the other " << cloud.size() - interior << "\n"
-            << std::left << std::setw(30) << "  model" << std::setw(11) << "quantity" << std::setw(22) << "region"
+            << std::left << std::setw(30) << "  model" << std::setw(13) << "quantity" << std::setw(22) << "region"
             << std::right << std::setw(10) << "particles" << std::setw(13) << "rmse" << std::setw(13) << "max" << "\n";
   for (auto* m : models) {
     const auto s = Registry::global().make<D>(m->info.name, m->info.kind, parametersFor(*m, base.parameters))->build(cloud, nl);
     const auto q = studyQuantities(m->info.kind, D);
-    for (int k = 0; k < s.componentCount(); ++k) {
-      const auto v = s.apply(k, phi);
+    // the quantities: each component, and K : grad grad phi of a Hessian model with --diffusivity
+    std::vector<std::pair<std::string, Eigen::VectorXd>> values;
+    for (int k = 0; k < s.componentCount(); ++k) values.emplace_back(q[size_t(k)], s.apply(k, phi));
+    const std::vector<double>& diffusivity = base.diffusivity;
+    const bool anisotropic = m->info.kind == OperatorKind::Hessian && !diffusivity.empty();
+    if (anisotropic) {
+      Eigen::VectorXd v(cloud.size());
+      Eigen::VectorXd h(values.size());
+      for (Index i = 0; i < cloud.size(); ++i) {
+        for (size_t c = 0; c < values.size(); ++c) h[Index(c)] = values[c].second[i];
+        v[i] = doubleContraction(diffusivity.data(), h.data(), D);
+      }
+      values.emplace_back(kAnisotropicQuantity, std::move(v));
+    }
+    auto exact = [&](const std::string& quantity, const Vec<D>& x) {
+      if (quantity != kAnisotropicQuantity) return field->exact(quantity, x);
+      Eigen::VectorXd h(Index(q.size()));
+      for (size_t c = 0; c < q.size(); ++c) h[Index(c)] = field->exact(q[c], x);
+      return doubleContraction(diffusivity.data(), h.data(), D);
+    };
+    for (const auto& [quantity, v] : values) {
       std::vector<std::pair<std::string, RegionError>> regions{{"all", {}}, {"interior", {}}, {"edge", {}}};
       for (const auto& name : s.rowModelNames) regions.push_back({"rows " + name, {}});
       for (Index i = 0; i < cloud.size(); ++i) {
-        const double ex = field->exact(q[size_t(k)], cloud.x(i)), e = v[i] - ex;
+        const double ex = exact(quantity, cloud.x(i)), e = v[i] - ex;
         const std::string rowModel = s.rowModel.empty() ? m->info.name : s.rowModelNames[s.rowModel[size_t(i)]];
         regions[0].second.add(e);
         regions[distance[size_t(i)] >= interiorFrom ? 1 : 2].second.add(e);
         if (!s.rowModel.empty()) regions[3 + s.rowModel[size_t(i)]].second.add(e);
         for (int d = 0; d < D; ++d) csv << cloud.position(i, d) << ',';
-        csv << distance[size_t(i)] << ',' << m->info.name << ',' << q[size_t(k)] << ',' << v[i] << ',' << ex << ',' << e
+        csv << distance[size_t(i)] << ',' << m->info.name << ',' << quantity << ',' << v[i] << ',' << ex << ',' << e
             << ',' << rowModel << '\n';
       }
       for (const auto& [region, r] : regions) {
         if (r.count == 0 && region != "interior") continue;
-        summary << m->info.name << ',' << q[size_t(k)] << ',' << region << ',' << r.count << ',' << r.rmse() << ','
+        summary << m->info.name << ',' << quantity << ',' << region << ',' << r.count << ',' << r.rmse() << ','
                 << r.max << '\n';
-        std::cout << "  " << std::left << std::setw(28) << m->info.name << std::setw(11) << q[size_t(k)] << std::setw(22)
+        std::cout << "  " << std::left << std::setw(28) << m->info.name << std::setw(13) << quantity << std::setw(22)
                   << region << std::right << std::setw(10) << r.count << std::setw(13) << std::setprecision(4) << r.rmse()
                   << std::setw(13) << r.max << "\n";
       }

@@ -116,6 +116,35 @@ TEST(SphRun, HessianAndVectorLaplacianOutputs) {
   for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) EXPECT_NEAR(pd->GetArray("lapU")->GetComponent(i, 0), 0.0, 1e-8);
 }
 
+// A hessian task with a diffusivity also writes <output>_anisotropic = K : H; a diffusivity of the wrong length or
+// on another kind is refused at its line.
+TEST(SphRun, HessianTaskWithADiffusivityWritesKContractedWithH) {
+  const fs::path dir = copyCase(dataCase("base"), "anisotropic");
+  writeText(dir / "system" / "schemes.yaml",
+            "operators:\n"
+            "  - {output: hess, model: FULL_INVERSE2_HESSIAN, kind: hessian, input: f, diffusivity: [0.6, 0.6, -0.4]}\n");
+  const Result r = runCase(dir);
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  const auto poly = readVtp(dir / "VTK" / "anisotropic_000000.vtp");
+  vtkPointData* pd = poly->GetPointData();
+  for (const char* name : {"hess_dxx", "hess_dyy", "hess_dxy", "hess_anisotropic"}) ASSERT_NE(pd->GetArray(name), nullptr) << name;
+  for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) {
+    const double h[3] = {pd->GetArray("hess_dxx")->GetComponent(i, 0), pd->GetArray("hess_dyy")->GetComponent(i, 0),
+                         pd->GetArray("hess_dxy")->GetComponent(i, 0)};
+    EXPECT_NEAR(pd->GetArray("hess_anisotropic")->GetComponent(i, 0), 0.6 * h[0] + 0.6 * h[1] - 0.8 * h[2], 1e-9 * (1 + std::abs(h[0])));
+  }
+  writeText(dir / "system" / "schemes.yaml",
+            "operators:\n"
+            "  - {output: hess, model: FULL_INVERSE2_HESSIAN, kind: hessian, input: f, diffusivity: [0.6, 0.6]}\n"
+            "  - {output: lap, model: FULL_INVERSE2, kind: laplacian, input: f, diffusivity: [1, 1, 0]}\n");
+  const Result bad = runCase(dir);
+  EXPECT_EQ(bad.exitCode, 1);
+  EXPECT_TRUE(contains(bad.err, "schemes.yaml:2:")) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "diffusivity needs 3 numbers in 2D")) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "schemes.yaml:3:")) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "diffusivity applies to hessian tasks only")) << bad.err;
+}
+
 TEST(SphRun, TypoInKeyIsReportedWithLine) {
   const Result r = runCase(dataCase("unknownKey"));
   EXPECT_EQ(r.exitCode, 1);

@@ -102,3 +102,32 @@ TEST(SphVerify, LatticeStudyOfAnExpressionField) {
   EXPECT_EQ(rows, 4); // two sizes x (all, interior)
   EXPECT_TRUE(contains(readText(out / "conditioning.csv"), "CUBIC_WIDE=")) << readText(out / "conditioning.csv");
 }
+
+// --diffusivity adds K : grad grad phi of the Hessian models: exact for a quadratic field on a disordered cloud's
+// interior, with its own rows in points_summary.csv (the components are reported as before); refused for a wrong
+// component count or without a Hessian model.
+TEST(SphVerify, AnisotropicQuantityOfHessianModels) {
+  const fs::path dir = freshDir("SphVerifyTest", "anisotropic");
+  std::ostringstream csv;
+  csv << "x,y\n";
+  unsigned s = 7;
+  auto jitter = [&s] { s = s * 1103515245u + 12345u; return 0.2 * (double((s >> 8) % 1000) / 500.0 - 1.0); };
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j) csv << (i + 0.5 + jitter()) / 30.0 << "," << (j + 0.5 + jitter()) / 30.0 << "\n";
+  writeText(dir / "cloud.csv", csv.str());
+  const RunResult r = sphVerify("--points '" + (dir / "cloud.csv").string() + "' --models FULL_INVERSE2_HESSIAN --diffusivity 0.6,0.6,-0.4 "
+                                "--field '1.1*x^2 - 0.6*y^2 + 0.9*x*y + x' --out '" + (dir / "out").string() + "' --threads 1");
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  const auto m = readSummary(dir / "out" / "points_summary.csv");
+  ASSERT_TRUE(m.count("FULL_INVERSE2_HESSIAN/anisotropic/interior")) << r.out;
+  ASSERT_TRUE(m.count("FULL_INVERSE2_HESSIAN/dxy/all")) << r.out;
+  EXPECT_GT(m.at("FULL_INVERSE2_HESSIAN/anisotropic/interior")[0], 0);
+  EXPECT_LT(m.at("FULL_INVERSE2_HESSIAN/anisotropic/interior")[2], 1e-6) << r.out; // 0.6 2.2 + 0.6 (-1.2) + 2 (-0.4) 0.9, exactly
+  const RunResult wrong = sphVerify("--points '" + (dir / "cloud.csv").string() + "' --models FULL_INVERSE2_HESSIAN --diffusivity 1,1 --out '" +
+                                    (dir / "bad").string() + "'");
+  EXPECT_EQ(wrong.exitCode, 1);
+  EXPECT_TRUE(contains(wrong.err, "--diffusivity needs 3 numbers in 2D")) << wrong.err;
+  const RunResult noHessian = sphVerify("--models FULL_INVERSE2 --diffusivity 1,1,0 --n 8 --out '" + (dir / "bad").string() + "'");
+  EXPECT_EQ(noHessian.exitCode, 1);
+  EXPECT_TRUE(contains(noHessian.err, "applies to Hessian models")) << noHessian.err;
+}

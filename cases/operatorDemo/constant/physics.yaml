@@ -6,3 +6,5 @@ fields:
     expression: [pi*cos(pi*x)*sin(pi*y), pi*sin(pi*x)*cos(pi*y)]
   lap_exact:
     expression: -2*pi^2*sin(pi*x)*sin(pi*y)
+  anisotropic_exact:
+    expression: -1.2*pi^2*sin(pi*x)*sin(pi*y) - 0.8*pi^2*cos(pi*x)*cos(pi*y)

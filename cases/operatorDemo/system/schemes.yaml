@@ -19,3 +19,8 @@ operators:
     model: FULL_INVERSE2
     kind: laplacian
     input: phi
+  - output: hess_phi
+    model: FULL_INVERSE2_HESSIAN
+    kind: hessian
+    input: phi
+    diffusivity: [0.6, 0.6, -0.4]   # also hess_phi_anisotropic = K : grad grad phi, K = R(pi/4) diag(0.2, 1) R(pi/4)^T

@@ -5,6 +5,7 @@
 #include "sph/formats/VtkWriter.hpp"
 #include "sph/formats/YamlSchema.hpp"
 #include "sph/neighbours/NeighbourList.hpp"
+#include "sph/operators/AnisotropicDiffusion.hpp"
 
 #include <omp.h>
 
@@ -40,11 +41,12 @@ ErrorLocation withKey(ErrorLocation w, const std::string& suffix) {
 // The field a composite model's task writes beside its output: which way built each row (Stencil::rowModel).
 std::string rowModelField(const OperatorTask& t) { return t.output.value + "_rowModel"; }
 
-// Output field names of one task (hessian: one per component).
+// Output field names of one task (hessian: one per component, and K : H with a diffusivity).
 std::vector<std::string> outputNames(const OperatorTask& t, int dim) {
   if (t.kind != OperatorKind::Hessian) return {t.output.value};
   std::vector<std::string> out;
   for (const auto& c : componentNames(OperatorKind::Hessian, dim)) out.push_back(t.output.value + "_" + c);
+  if (!t.diffusivity.empty()) out.push_back(t.output.value + "_" + kAnisotropicQuantity);
   return out;
 }
 
@@ -109,7 +111,15 @@ template <int D> void run(const Case& c, const Registry& registry, const RunOpti
       const Eigen::VectorXd& in = cloud.scalar(t.input.value);
       const auto outs = outputNames(t, D);
       std::vector<Eigen::VectorXd> res(outs.size());
-      for (size_t q = 0; q < outs.size(); ++q) res[q] = s.apply(int(q), in);
+      for (int q = 0; q < s.componentCount(); ++q) res[size_t(q)] = s.apply(q, in);
+      if (!t.diffusivity.empty()) { // K : H
+        Eigen::MatrixXd K(cloud.size(), s.componentCount()), H(cloud.size(), s.componentCount());
+        for (int q = 0; q < s.componentCount(); ++q) {
+          K.col(q).setConstant(t.diffusivity[size_t(q)]);
+          H.col(q) = res[size_t(q)];
+        }
+        res.back() = doubleContraction(K, H, D);
+      }
       for (size_t q = 0; q < outs.size(); ++q) cloud.scalar(outs[q]) = std::move(res[q]);
     } else if (vectorIn) {
       const typename ParticleCloud<D>::VectorField in = cloud.vector(t.input.value);
@@ -198,6 +208,13 @@ void checkOperatorPipeline(const Case& c, const Registry& registry, std::vector<
         errors.emplace_back(withKey(t.where, ".parameters"), e.message(), e.hint());
       }
     }
+    if (!t.diffusivity.empty() && t.kind != OperatorKind::Hessian)
+      errors.emplace_back(t.whereDiffusivity, "diffusivity applies to hessian tasks only", "K : H needs every second derivative");
+    else if (!t.diffusivity.empty() && int(t.diffusivity.size()) != tensorComponents(c.dimension()))
+      errors.emplace_back(t.whereDiffusivity,
+                          "diffusivity needs " + std::to_string(tensorComponents(c.dimension())) + " numbers in " +
+                              std::to_string(c.dimension()) + "D, got " + std::to_string(t.diffusivity.size()),
+                          c.dimension() == 2 ? "[Kxx, Kyy, Kxy]" : "[Kxx, Kyy, Kzz, Kxy, Kyz, Kzx]");
     // Input.
     bool vectorIn = false;
     const auto in = known.find(t.input.value);

@@ -131,7 +131,9 @@ Schema schemesSchema() {
       .required("model", Spec::string(), "operator model (plugin name)")
       .required("kind", Spec::oneOf(operatorKindNames()), "operator kind")
       .required("input", Spec::string(), "name of the input field")
-      .optional("parameters", Spec::dictOf(Spec::number()), "model parameters (name: number)");
+      .optional("parameters", Spec::dictOf(Spec::number()), "model parameters (name: number)")
+      .optional("diffusivity", Spec::listOf(Spec::number()),
+                "hessian: a constant K (Kxx, Kyy, Kxy | Kxx, Kyy, Kzz, Kxy, Kyz, Kzx) for the output <output>_anisotropic = K : H");
   Schema s;
   s.optional("kernel", Spec::oneOf(kernelNames()), "wendlandC2", "smoothing kernel")
       .optional("hOverDx", Spec::number().greaterThan(0), 1.3, "smoothing length / particle spacing")
@@ -485,6 +487,8 @@ void extractSchemes(MapView m, SchemeSettings& s, Errors& errors) {
     t.input = o.located("input", "");
     t.kind = enumIndex(operatorKindNames(), o.str("kind", "laplacian"), OperatorKind::Laplacian);
     t.parameters = readModelParameters(o.get("parameters"));
+    t.diffusivity = o.nums("diffusivity");
+    t.whereDiffusivity = o.where("diffusivity");
     if (!t.output.value.empty() && !outputs.insert(t.output.value).second)
       errors.emplace_back(t.output.where, "duplicate output '" + t.output.value + "'");
     s.operators.push_back(std::move(t));

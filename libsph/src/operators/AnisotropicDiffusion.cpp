@@ -24,8 +24,11 @@ int tensorComponent(int d, int e, int D) {
 
 Eigen::VectorXd doubleContraction(const Eigen::MatrixXd& K, const Eigen::MatrixXd& H, int dim) {
   SPH_CHECK(K.cols() == tensorComponents(dim) && H.cols() == K.cols() && H.rows() == K.rows(), "tensor field shapes");
-  Eigen::VectorXd out = Eigen::VectorXd::Zero(K.rows());
-  for (int c = 0; c < K.cols(); ++c) out += (isMixedComponent(c, dim) ? 2.0 : 1.0) * K.col(c).cwiseProduct(H.col(c));
+  Eigen::VectorXd out(K.rows());
+  for (Index i = 0; i < K.rows(); ++i) {
+    const Eigen::VectorXd k = K.row(i).transpose(), h = H.row(i).transpose();
+    out[i] = doubleContraction(k.data(), h.data(), dim);
+  }
   return out;
 }
 

@@ -1,6 +1,7 @@
 // AccuracyStudy implementation (see sph/verify/AccuracyStudy.hpp).
 #include "sph/verify/AccuracyStudy.hpp"
 #include "sph/core/Lattice.hpp"
+#include "sph/operators/AnisotropicDiffusion.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -45,14 +46,15 @@ template <int D> StudyResult run(const Registry& reg, const ModelEntry& model, c
   res.secondsApply = since(t0);
 
   const auto names = studyQuantities(model.info.kind, D);
-  for (int k = 0; k < s.componentCount(); ++k) {
-    QuantityError e{names[size_t(k)]};
+  // errors of one quantity's values against exact(x), over every measured particle and the interior
+  auto measure = [&](const std::string& quantity, const Eigen::VectorXd& values, auto exact) {
+    QuantityError e{quantity};
     double sa = 0, si = 0;
     Index na = 0, ni = 0;
     for (Index i = 0; i < cloud.size(); ++i) {
       const Vec<D> x = cloud.x(i);
       if ((x.array() < 0.0).any() || (x.array() > L).any()) continue; // padding: not measured
-      const double err = out[size_t(k)][i] - field.exact(e.quantity, x);
+      const double err = values[i] - exact(x);
       sa += err * err;
       e.maxAll = std::max(e.maxAll, std::abs(err));
       ++na;
@@ -68,6 +70,21 @@ template <int D> StudyResult run(const Registry& reg, const ModelEntry& model, c
     res.measured = na;
     res.interior = ni;
     res.errors.push_back(e);
+  };
+  for (int k = 0; k < s.componentCount(); ++k)
+    measure(names[size_t(k)], out[size_t(k)], [&](const Vec<D>& x) { return field.exact(names[size_t(k)], x); });
+  if (model.info.kind == OperatorKind::Hessian && !c.diffusivity.empty()) {
+    SPH_CHECK(int(c.diffusivity.size()) == tensorComponents(D), "diffusivity with " << c.diffusivity.size() << " components in " << D << "D");
+    Eigen::MatrixXd K(cloud.size(), tensorComponents(D)), H(cloud.size(), tensorComponents(D));
+    for (int q = 0; q < tensorComponents(D); ++q) {
+      K.col(q).setConstant(c.diffusivity[size_t(q)]);
+      H.col(q) = out[size_t(q)];
+    }
+    measure(kAnisotropicQuantity, doubleContraction(K, H, D), [&](const Vec<D>& x) {
+      Eigen::VectorXd h(tensorComponents(D));
+      for (int q = 0; q < tensorComponents(D); ++q) h[q] = field.exact(names[size_t(q)], x);
+      return doubleContraction(c.diffusivity.data(), h.data(), D);
+    });
   }
   for (size_t m = 0; m < s.rowModelNames.size(); ++m) res.rowModels.emplace_back(s.rowModelNames[m], 0);
   for (Index i = 0; i < cloud.size() && !s.rowModel.empty(); ++i) {

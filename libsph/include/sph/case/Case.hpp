@@ -73,7 +73,9 @@ struct OperatorTask {
   Located<std::string> output, model, input;
   OperatorKind kind = OperatorKind::Laplacian;
   std::map<std::string, double> parameters;
-  ErrorLocation where; // the list entry
+  // hessian tasks: a constant K (D(D+1)/2 numbers, Hessian order) for the extra output <output>_anisotropic = K : H
+  std::vector<double> diffusivity;
+  ErrorLocation where, whereDiffusivity; // the list entry; its diffusivity
 };
 
 // system/schemes.yaml

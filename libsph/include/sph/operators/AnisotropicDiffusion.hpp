@@ -31,6 +31,16 @@ inline bool isMixedComponent(int c, int D) { return c >= D; }
 // The component index of K_de (d, e < D) in the Hessian order.
 int tensorComponent(int d, int e, int D);
 
+// The name of K : grad grad phi as a quantity (sphVerify --diffusivity) and an output (<output>_anisotropic of an
+// operators task with a diffusivity).
+inline constexpr const char* kAnisotropicQuantity = "anisotropic";
+
+// K : H = sum_c m_c K_c H_c of one point (m components each, Hessian order).
+inline double doubleContraction(const double* K, const double* H, int dim) {
+  double s = 0;
+  for (int c = 0; c < tensorComponents(dim); ++c) s += (isMixedComponent(c, dim) ? 2.0 : 1.0) * K[c] * H[c];
+  return s;
+}
 // K : H per particle from Hessian values (N x m, Hessian order) and K (N x m).
 Eigen::VectorXd doubleContraction(const Eigen::MatrixXd& K, const Eigen::MatrixXd& hessian, int dim);
 

@@ -26,6 +26,9 @@ struct StudyCase {
   NeighbourBackend backend = NeighbourBackend::CellList;
   ParameterSet parameters; // model parameters; names the model does not have are ignored
   const StudyField* field = nullptr; // null: the sine field
+  // Hessian models: K (constant, D(D+1)/2 components in the Hessian order) for the quantity kAnisotropicQuantity
+  // (sph/operators/AnisotropicDiffusion.hpp), K : grad grad phi, besides the components (empty: none)
+  std::vector<double> diffusivity;
 };
 
 struct QuantityError {
