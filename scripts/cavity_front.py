@@ -1,0 +1,136 @@
+#!/usr/bin/env python3
+"""The cavity's speed-against-error front: the default case over spacing and Laplacian model.
+
+usage: scripts/cavity_front.py [OUT_DIR] [--models A,B,...] [--sides 50,75,100,150] [--threads 2]
+       (default build/studies/cavityFront; about 1.5 hours for everything on 2 threads; finished runs are reused)
+
+Each run is cases/lidDrivenCavityRe1000 (Re = 1000, shifting on, to t = 50) with n particles per side (spacing
+100 / n, walls and lid 3 dx thick) and `laplacian:` (PPE and viscous term) set to the model; EDGE_CUBIC also gets
+ppe.preconditioner ilut, without which its PPE stalls (docs/results/cavityEdgeCubic.md). One run at a time, on
+--threads threads. The deviation is the case's own: RMS over the 17 Botella & Peyret (1998) points per centreline,
+divided by U; "error" below is the larger of the u and v RMS. Writes docs/results/cavityFront.md (every run; the
+cheapest setting for each error level) and docs/results/cavityFront.png (wall time against error).
+"""
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plotting_env import ensure_matplotlib  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.join(os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")), "bin", "sphRun")
+CASE = os.path.join(ROOT, "cases", "lidDrivenCavityRe1000")
+LEVELS = [0.03, 0.02, 0.015, 0.0125, 0.01]
+
+
+def option(name, default):
+    return sys.argv[sys.argv.index(name) + 1] if name in sys.argv else default
+
+
+def make_run(folder, n, model):
+    if os.path.exists(folder):
+        shutil.rmtree(folder)
+    for part in ("system", "constant"):
+        shutil.copytree(os.path.join(CASE, part), os.path.join(folder, part))
+    dx = 100.0 / n
+    w = 3 * dx
+    geo = os.path.join(folder, "constant", "geometry.yaml")
+    text = open(geo).read()
+    text = re.sub(r"^spacing:.*$", f"spacing: {dx!r}", text, flags=re.M)
+    text = re.sub(r"\{name: walls,.*\}", f"{{name: walls, type: box, min: [{-w!r}, {-w!r}], max: [{100 + w!r}, {100 + w!r}], marker: wall}}", text)
+    text = re.sub(r"\{name: lid,.*\}", f"{{name: lid, type: box, min: [{-w!r}, 100], max: [{100 + w!r}, {100 + w!r}], marker: lid}}", text)
+    open(geo, "w").write(text)
+    schemes = os.path.join(folder, "system", "schemes.yaml")
+    open(schemes, "w").write(re.sub(r"^laplacian:.*$", f"laplacian: {model}", open(schemes).read(), flags=re.M))
+    if model == "EDGE_CUBIC":
+        solver = os.path.join(folder, "system", "solver.yaml")
+        open(solver, "w").write(re.sub(r"^ppe:\n", "ppe:\n  preconditioner: ilut\n", open(solver).read(), flags=re.M))
+
+
+def result(folder):
+    """(u RMS, v RMS, wall seconds, steps) of a finished run, or None."""
+    md = os.path.join(folder, "postProcessing", "deviation.md")
+    if not os.path.exists(md):
+        return None
+    text = open(md).read()
+    m = re.search(r"(\d+) steps, wall time ([0-9.e+]+) s", text)
+    u = re.search(r"\| u_vertical_centreline \| \d+ \| ([0-9.e+-]+) \|", text)
+    v = re.search(r"\| v_horizontal_centreline \| \d+ \| ([0-9.e+-]+) \|", text)
+    t = re.search(r"^t = ([0-9.e+]+)", text, flags=re.M)
+    if not (m and u and v and t) or float(t.group(1)) < 50 - 1e-6:
+        return None
+    return float(u.group(1)), float(v.group(1)), float(m.group(2)), int(m.group(1))
+
+
+def main():
+    ensure_matplotlib()  # first: without matplotlib here it re-runs this script under /usr/bin/python3
+    args = [a for i, a in enumerate(sys.argv[1:], 1) if not a.startswith("--") and not sys.argv[i - 1].startswith("--")]
+    out = args[0] if args else os.path.join(ROOT, "build", "studies", "cavityFront")
+    models = option("--models", "NORMAL,PART_INVERSE2,FULL_INVERSE2,EDGE_CUBIC").split(",")
+    sides = [int(s) for s in option("--sides", "50,75,100,150").split(",")]
+    threads = option("--threads", "2")
+    rows = []
+    for n in sides:
+        for model in models:
+            folder = os.path.join(out, f"{model}_{n}")
+            r = result(folder)
+            if r is None:
+                make_run(folder, n, model)
+                p = subprocess.run([BIN, "-case", folder, "-threads", threads, "--no-progress"], capture_output=True, text=True)
+                open(os.path.join(folder, "log.txt"), "w").write(p.stdout + p.stderr)
+                r = result(folder)
+                if r is None:
+                    last = (p.stderr.strip().splitlines() or ["?"])[-1]
+                    print(f"{model} n={n}: did not reach t = 50: {last}", flush=True)
+            if r:
+                print(f"{model} n={n}: u {r[0]:.4f}, v {r[1]:.4f}, {r[2]:.0f} s", flush=True)
+            rows.append((model, n, r))
+    report(rows, threads)
+
+
+def report(rows, threads):
+    done = [(m, n, r) for m, n, r in rows if r]
+    lines = ["# The cavity's speed against its error", "",
+             "`scripts/cavity_front.py`: cases/lidDrivenCavityRe1000 (Re = 1000, shifting, to t = 50) with n particles per",
+             "side and the Laplacian model of the PPE and the viscous term; RMS deviation from Botella & Peyret (1998) at",
+             "the case's 17 points per centreline, divided by U; error = the larger of the two; wall time of the whole",
+             f"run on {threads} threads, one run at a time on a shared machine (other work was running: compare within",
+             "a column rather than across sessions). EDGE_CUBIC with ppe.preconditioner ilut.", "",
+             "| model | n | u RMS | v RMS | error | wall s | steps |", "|---|---|---|---|---|---|---|"]
+    for m, n, r in rows:
+        lines.append(f"| {m} | {n} | " + (f"{r[0]:.4f} | {r[1]:.4f} | {max(r[0], r[1]):.4f} | {r[2]:.0f} | {r[3]} |" if r
+                                          else "did not reach t = 50 | | | | |"))
+    lines += ["", "The cheapest finished setting for each error level:", "", "| error at most | cheapest | wall s | error |",
+              "|---|---|---|---|"]
+    for level in LEVELS:
+        ok = [(r[2], m, n, max(r[0], r[1])) for m, n, r in done if max(r[0], r[1]) <= level]
+        lines.append(f"| {level} | " + (f"{ok and min(ok)[1]} at n = {min(ok)[2]} | {min(ok)[0]:.0f} | {min(ok)[3]:.4f} |" if ok
+                                        else "none of the runs | | |"))
+    open(os.path.join(ROOT, "docs", "results", "cavityFront.md"), "w").write("\n".join(lines) + "\n")
+    if not ensure_matplotlib():
+        return
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for m in dict.fromkeys(m for m, _, _ in rows):
+        pts = sorted((r[2], max(r[0], r[1]), n) for mm, n, r in done if mm == m)
+        if not pts:
+            continue
+        ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", label=m)
+        for t, e, n in pts:
+            ax.annotate(str(n), (t, e), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    ax.set_xlabel(f"wall time to t = 50 [s], {threads} threads")
+    ax.set_ylabel("max(u RMS, v RMS) / U against Botella & Peyret")
+    ax.set_title("Re = 1000 cavity: speed against error (labels: particles per side)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(ROOT, "docs", "results", "cavityFront.png"), dpi=110)
+
+
+if __name__ == "__main__":
+    main()
