@@ -38,16 +38,21 @@ def make_run(folder, n, model):
     dx = 100.0 / n
     w = 3 * dx
     geo = os.path.join(folder, "constant", "geometry.yaml")
-    text = open(geo).read()
-    text = re.sub(r"^spacing:.*$", f"spacing: {dx!r}", text, flags=re.M)
-    text = re.sub(r"\{name: walls,.*\}", f"{{name: walls, type: box, min: [{-w!r}, {-w!r}], max: [{100 + w!r}, {100 + w!r}], marker: wall}}", text)
-    text = re.sub(r"\{name: lid,.*\}", f"{{name: lid, type: box, min: [{-w!r}, 100], max: [{100 + w!r}, {100 + w!r}], marker: lid}}", text)
-    open(geo, "w").write(text)
-    schemes = os.path.join(folder, "system", "schemes.yaml")
-    open(schemes, "w").write(re.sub(r"^laplacian:.*$", f"laplacian: {model}", open(schemes).read(), flags=re.M))
+    edit(geo, r"^spacing:.*$", f"spacing: {dx!r}")
+    edit(geo, r"\{name: walls,.*\}", f"{{name: walls, type: box, min: [{-w!r}, {-w!r}], max: [{100 + w!r}, {100 + w!r}], marker: wall}}")
+    edit(geo, r"\{name: lid,.*\}", f"{{name: lid, type: box, min: [{-w!r}, 100], max: [{100 + w!r}, {100 + w!r}], marker: lid}}")
+    edit(os.path.join(folder, "system", "schemes.yaml"), r"^laplacian:.*$", f"laplacian: {model}")
     if model == "EDGE_CUBIC":
-        solver = os.path.join(folder, "system", "solver.yaml")
-        open(solver, "w").write(re.sub(r"^ppe:\n", "ppe:\n  preconditioner: ilut\n", open(solver).read(), flags=re.M))
+        edit(os.path.join(folder, "system", "solver.yaml"), r"^ppe:\n", "ppe:\n  preconditioner: ilut\n")
+
+
+def edit(path, pattern, replacement):
+    """Replace the one match of pattern (multiline) in the file; a file without exactly one is an error."""
+    text = open(path).read()
+    new, count = re.subn(pattern, replacement, text, flags=re.M)
+    if count != 1:
+        raise SystemExit(f"cavity_front.py: {path}: expected one match of {pattern!r}, found {count}")
+    open(path, "w").write(new)
 
 
 def result(folder):
