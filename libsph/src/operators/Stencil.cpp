@@ -26,6 +26,26 @@ void Stencil::apply(int c, const Eigen::VectorXd& phi, Eigen::VectorXd& out) con
   }
 }
 
+Stencil Stencil::slice(int first, std::vector<std::string> names) const {
+  SPH_CHECK(first >= 0 && first + int(names.size()) <= componentCount(), "slice of components " << first << "+" << names.size());
+  Stencil s;
+  s.components = std::move(names);
+  s.addsIdentity = addsIdentity;
+  s.stats = stats;
+  s.pattern_ = pattern_;
+  s.offset_ = offset_;
+  s.neighbour_ = neighbour_;
+  s.nPairs_ = nPairs_;
+  s.a.assign(a.begin() + std::ptrdiff_t(first) * nPairs_, a.begin() + std::ptrdiff_t(first + int(s.components.size())) * nPairs_);
+  return s;
+}
+
+void Stencil::dropComponentsFrom(int count) {
+  SPH_CHECK(count >= 0 && count <= componentCount(), "keep " << count << " of " << componentCount() << " components");
+  components.resize(size_t(count));
+  a.resize(size_t(count) * size_t(nPairs_));
+}
+
 void Stencil::appendTriplets(int c, std::vector<Eigen::Triplet<double>>& t, const std::vector<char>& rowMask) const {
   for (Index i = 0; i < rows(); ++i) {
     if (!rowMask.empty() && !rowMask[size_t(i)]) continue;

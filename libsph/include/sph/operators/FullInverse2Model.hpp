@@ -19,6 +19,8 @@
 #pragma once
 #include "sph/operators/TaylorModel.hpp"
 
+#include <optional>
+
 namespace sph {
 
 template <int D, OperatorKind Kind>
@@ -27,11 +29,12 @@ class FullInverse2Model final : public TaylorModel<D, FullInverse2Model<D, Kind>
 
 public:
   explicit FullInverse2Model(const ParameterSet& p)
-      : minRcond_(1.0 / p.at("conditionLimit")), asymTol_(p.at("asymmetryTolerance")),
+      : params_(p), minRcond_(1.0 / p.at("conditionLimit")), asymTol_(p.at("asymmetryTolerance")),
         robust_(p.at("symmetricFallback") != 0) {}
 
-  bool coefficients(const typename Base::System& s, const typename Base::EMat& E, typename Base::EMat& G,
-                    TaylorForm& form, RowReport& rep) const {
+  // Gamma for any selector matrix E (one column per output; TaylorModel's E, or a joint build's).
+  template <class EM>
+  bool coefficients(const typename Base::System& s, const EM& E, EM& G, TaylorForm& form, RowReport& rep) const {
     double rc = 0;
     const typename Base::MatM K = s.system(s.q, s.Wseed);
     const bool nearlySymmetric = (K - K.transpose()).norm() <= asymTol_ * K.norm();
@@ -46,6 +49,13 @@ public:
     return solveTransposed<D>(s.system(s.p, s.Wsymmetric), E, G, 1e-14, rc);
   }
 
+  const ParameterSet& parameterValues() const { return params_; }
+
+  // One local solve for this Laplacian and the gradient of the same system (FULL_INVERSE2_GRADIENT,
+  // sph/operators/FullInverse2Targets.hpp), defined there.
+  std::optional<std::pair<Stencil, Stencil>> buildWith(const Operator<D>& other, const ParticleCloud<D>& cloud,
+                                                       const NeighbourList<D>& nl) const override;
+
   // The model's parameters, as its registry entries declare them.
   static std::vector<ParameterInfo> parameters() {
     return {
@@ -55,8 +65,12 @@ public:
   }
 
 private:
+  ParameterSet params_;
   double minRcond_, asymTol_;
   bool robust_;
 };
 
 } // namespace sph
+
+// buildWith of FULL_INVERSE2 needs FullInverse2Targets, which needs this class: its definition is there.
+#include "sph/operators/FullInverse2Targets.hpp"

@@ -40,6 +40,8 @@ public:
   // A model that builds its rows in more than one way (a composite) names the ways in a static rowModels(); the
   // stencil then records which one built each row (Stencil::rowModel). One way: nothing is recorded.
   static std::vector<std::string> rowModels() { return {}; }
+  // The stencil's components: those of the model's kind, unless the model names its own (a joint build's targets).
+  static std::vector<std::string> components() { return componentNames(Model::kind, D); }
   std::vector<std::string> rowModelNames() const override { return Model::rowModels(); }
 
   // A model that needs more neighbours than the list holds in some rows sets widensRows and provides
@@ -80,9 +82,9 @@ public:
         else
           for (const auto& c : wide[size_t(i)]) *out++ = c.j;
       }
-      s = Stencil(std::move(pattern), componentNames(Model::kind, D), Model::addsIdentity);
+      s = Stencil(std::move(pattern), Model::components(), Model::addsIdentity);
     } else {
-      s = Stencil(nl, componentNames(Model::kind, D), Model::addsIdentity);
+      s = Stencil(nl, Model::components(), Model::addsIdentity);
     }
     s.rowModelNames = Model::rowModels();
     const bool record = !s.rowModelNames.empty();

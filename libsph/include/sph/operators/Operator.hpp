@@ -7,6 +7,8 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -54,6 +56,13 @@ public:
   virtual Stencil build(const ParticleCloud<D>& cloud, const NeighbourList<D>& nl) const = 0;
   // A composite model's ways of building a row (Stencil::rowModelNames); empty for a model with one way.
   virtual std::vector<std::string> rowModelNames() const { return {}; }
+  // One local solve for two targets (Compadre's idea): this model's stencil and `other`'s, from one per-particle
+  // solve, when the two share a Taylor system (FULL_INVERSE2 and FULL_INVERSE2_GRADIENT of the same parameters);
+  // nullopt when they do not, and each builds its own. The stencils are those the two separate builds give.
+  virtual std::optional<std::pair<Stencil, Stencil>> buildWith(const Operator<D>& /*other*/, const ParticleCloud<D>&,
+                                                               const NeighbourList<D>&) const {
+    return std::nullopt;
+  }
 };
 
 template <int D> using OperatorFactory = std::function<std::unique_ptr<Operator<D>>(const ParameterSet&)>;

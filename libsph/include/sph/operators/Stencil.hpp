@@ -60,6 +60,11 @@ public:
     apply(c, phi, out);
     return out;
   }
+  // Components [first, first + names.size()) of this stencil as a stencil of their own, on the same pattern (the
+  // targets of a joint build apart; the statistics are copied).
+  Stencil slice(int first, std::vector<std::string> names) const;
+  // Keep components [0, count) only (their storage stays where it is).
+  void dropComponentsFrom(int count);
   // Sparse rows of component c (row-major), identical to apply().
   Eigen::SparseMatrix<double, Eigen::RowMajor> toMatrix(int c) const;
   // The same rows as triplets, for the rows with rowMask[i] != 0 (all rows if rowMask is empty): for

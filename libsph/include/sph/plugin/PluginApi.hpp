@@ -14,7 +14,7 @@
 
 namespace sph {
 
-inline constexpr int kPluginAbiVersion = 2; // 2: Operator::rowModelNames()
+inline constexpr int kPluginAbiVersion = 3; // 2: Operator::rowModelNames(); 3: Operator::buildWith()
 
 struct PluginDescriptor {
   int abiVersion;

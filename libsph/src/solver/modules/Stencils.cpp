@@ -1,5 +1,6 @@
 // Step module "stencils": the PPE Laplacian, the viscous Laplacian (the same stencil when the models agree) and the
-// gradient of the chosen models, on this step's neighbour list.
+// gradient of the chosen models, on this step's neighbour list; the PPE Laplacian and the gradient from one local
+// solve when their models share a Taylor system (Operator::buildWith: FULL_INVERSE2 with FULL_INVERSE2_GRADIENT).
 #include "sph/solver/StepModule.hpp"
 
 namespace sph {
@@ -11,10 +12,15 @@ public:
   std::string describe() const override { return "stencils(" + scene_ + ")"; }
   void run(StepState<D>& st) override {
     auto& sv = st.solver;
-    st.ppeLaplacian = sv.ppeLaplacian->build(st.cloud, st.neighbours);
+    if (auto both = sv.ppeLaplacian->buildWith(*sv.gradient, st.cloud, st.neighbours)) { // one local solve for both
+      st.ppeLaplacian = std::move(both->first);
+      st.gradient = std::move(both->second);
+    } else {
+      st.ppeLaplacian = sv.ppeLaplacian->build(st.cloud, st.neighbours);
+      st.gradient = sv.gradient->build(st.cloud, st.neighbours);
+    }
     if (!sv.sameLaplacian) st.ownViscousLaplacian = sv.viscousLaplacian->build(st.cloud, st.neighbours);
     st.viscousLaplacian = sv.sameLaplacian ? &st.ppeLaplacian : &st.ownViscousLaplacian;
-    st.gradient = sv.gradient->build(st.cloud, st.neighbours);
     st.info.illConditionedRows = st.ppeLaplacian.stats.illConditioned;
     if (!st.ppeLaplacian.rowModel.empty()) { // which way of a composite PPE Laplacian built each row; -1: no row (walls)
       auto& m = st.cloud.scalar(kLaplacianModelField);
