@@ -41,11 +41,6 @@ const SelectionTable<TimeScheme>& timeSchemeTable() {
   return t;
 }
 
-std::vector<std::string> preconditionerChoices() {
-  std::vector<std::string> v = pressurePreconditionerNames();
-  return v;
-}
-
 SPH_PARAMETERS(kDiffusionSection,
                ParameterGroup("", "anisotropic diffusion", 0)
                    .choice("form", "hessian", diffusionFormTable().names(),
@@ -60,7 +55,7 @@ SPH_PARAMETERS(kDiffusionSection,
 SPH_PARAMETERS(kDiffusionSection,
                ParameterGroup("solve", "the implicit and steady linear solves", 10)
                    .choice("solver", "gmres", {"gmres", "bicgstab"}, "Krylov solver (sph/linalg/Gmres.hpp, Bicgstab.hpp)")
-                   .choice("preconditioner", "auto", preconditionerChoices(),
+                   .choice("preconditioner", "auto", pressurePreconditionerNames(),
                            "ilu0, ilut, amg (BoomerAMG hierarchy, flat iteration counts at large N), twoLevel, or auto "
                            "(ilu0 up to 20000 unknowns in 2D, amg above)")
                    .number("tolerance", 1e-10, "relative residual |b - M x| / |b|", ParameterRange().greaterThan(0).lessThan(1))
@@ -240,7 +235,6 @@ template <int D> Eigen::VectorXd sourceValues(const Case& c, const DiffusionProb
 
 // The implicit system's matrix: theta-weighted fluid rows (I - theta dt A; steady: -A) and the boundary rows.
 template <int D> DiffusionMatrix systemMatrix(const DiffusionProblem<D>& P, TimeScheme scheme, double dt) {
-  std::vector<Eigen::Triplet<double>> t;
   Eigen::VectorXd fluidDiag(P.n), dirichletDiag(P.n);
   for (Index i = 0; i < P.n; ++i) {
     fluidDiag[i] = P.fluid[size_t(i)] ? 1.0 : 0.0;
