@@ -56,8 +56,9 @@ SPH_PARAMETERS(kDiffusionSection,
                ParameterGroup("solve", "the implicit and steady linear solves", 10)
                    .choice("solver", "gmres", {"gmres", "bicgstab"}, "Krylov solver (sph/linalg/Gmres.hpp, Bicgstab.hpp)")
                    .choice("preconditioner", "auto", pressurePreconditionerNames(),
-                           "ilu0, ilut, amg (BoomerAMG hierarchy, flat iteration counts at large N), twoLevel, or auto "
-                           "(ilu0 up to 20000 unknowns in 2D, amg above)")
+                           "ilu0, ilut, amg (BoomerAMG hierarchy, nearly flat iteration counts at large N), amgStandard "
+                           "(amg without aggressive coarsening: for strongly anisotropic K), twoLevel, or auto (ilu0 up "
+                           "to 20000 unknowns in 2D, amg above)")
                    .number("tolerance", 1e-10, "relative residual |b - M x| / |b|", ParameterRange().greaterThan(0).lessThan(1))
                    .integer("maxIterations", 2000, "iterations before the solve is declared failed", ParameterRange().atLeast(1))
                    .integer("restart", 50, "GMRES restart length", ParameterRange().atLeast(2)));

@@ -162,7 +162,8 @@ SPH_PARAMETERS(kSolverSection,
                    .choice("preconditioner", "auto", pressurePreconditionerNames(),
                            "ilu0 (zero-fill incomplete LU, the cheapest set-up), ilut (Eigen IncompleteLUT), amg "
                            "(algebraic multigrid on hypre BoomerAMG's hierarchy, libsph's threaded V-cycle: flat "
-                           "iteration counts at large N), twoLevel (ilu0 plus a coarse correction on aggregates of "
+                           "iteration counts at large N), amgStandard (amg without aggressive coarsening: a larger "
+                           "hierarchy), twoLevel (ilu0 plus a coarse correction on aggregates of "
                            "~25 rows, solved by sparse LU), or auto (ilu0 up to 20000 particles in 2D and 200000 in "
                            "3D, amg above)"));
 SPH_PARAMETERS(kSolverSection,
