@@ -277,8 +277,8 @@ Schema physicsSchema(int dim) {
   s.optional("fields", Spec::dictOf(Spec::mapping(field)), YAML::Node(YAML::NodeType::Map),
              "initial / analytic fields: name -> {expression}");
   Schema diffusivity;
-  for (const std::string& k : {"xx", "yy", "zz", "xy", "yz", "zx"})
-    diffusivity.optional(k, Spec::any().check(expressionCheck(dim)), "K_" + k + " (expression in x, y, z; default 0)");
+  for (const char* k : {"xx", "yy", "zz", "xy", "yz", "zx"})
+    diffusivity.optional(k, Spec::any().check(expressionCheck(dim)), std::string("K_") + k + " (expression in x, y, z; default 0)");
   Schema condition;
   condition.required("type", Spec::oneOf({"dirichlet", "neumann"}), "dirichlet: phi = value; neumann: d phi / dn = value")
       .required("value", Spec::any().check(expressionCheck(dim)), "expression in x, y, z, t");
