@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """The cavity's speed-against-error front: the default case over spacing and Laplacian model.
 
-usage: scripts/cavity_front.py [OUT_DIR] [--models A,B,...] [--sides 50,75,100,150] [--threads 2]
-       (default build/studies/cavityFront; about 1.5 hours for everything on 2 threads; finished runs are reused)
+usage: scripts/cavity_front.py [OUT_DIR] [--models A,B,...] [--sides 50,75,100,150] [--threads 2] [--no-run]
+       (default build/studies/cavityFront; about 1.5 hours for everything on 2 threads; finished runs are reused;
+       --no-run: only the report, from the runs there are)
 
 Each run is cases/lidDrivenCavityRe1000 (Re = 1000, shifting on, to t = 50) with n particles per side (spacing
 100 / n, walls and lid 3 dx thick) and `laplacian:` (PPE and viscous term) set to the model; EDGE_CUBIC also gets
@@ -82,6 +83,10 @@ def main():
         for model in models:
             folder = os.path.join(out, f"{model}_{n}")
             r = result(folder)
+            if r is None and "--no-run" in sys.argv:
+                ran = os.path.exists(os.path.join(folder, "log.txt"))
+                rows.append((model, n, None if ran else "not run"))
+                continue
             if r is None:
                 make_run(folder, n, model)
                 p = subprocess.run([BIN, "-case", folder, "-threads", threads, "--no-progress"], capture_output=True, text=True)
@@ -90,14 +95,14 @@ def main():
                 if r is None:
                     last = (p.stderr.strip().splitlines() or ["?"])[-1]
                     print(f"{model} n={n}: did not reach t = 50: {last}", flush=True)
-            if r:
+            if r and r != "not run":
                 print(f"{model} n={n}: u {r[0]:.4f}, v {r[1]:.4f}, {r[2]:.0f} s", flush=True)
             rows.append((model, n, r))
     report(rows, threads)
 
 
 def report(rows, threads):
-    done = [(m, n, r) for m, n, r in rows if r]
+    done = [(m, n, r) for m, n, r in rows if r and r != "not run"]
     lines = ["# The cavity's speed against its error", "",
              "`scripts/cavity_front.py`: cases/lidDrivenCavityRe1000 (Re = 1000, shifting, to t = 50) with n particles per",
              "side and the Laplacian model of the PPE and the viscous term; RMS deviation from Botella & Peyret (1998) at",
@@ -106,6 +111,9 @@ def report(rows, threads):
              "a column rather than across sessions). EDGE_CUBIC with ppe.preconditioner ilut.", "",
              "| model | n | u RMS | v RMS | error | wall s | steps |", "|---|---|---|---|---|---|---|"]
     for m, n, r in rows:
+        if r == "not run":
+            lines.append(f"| {m} | {n} | not run | | | | |")
+            continue
         lines.append(f"| {m} | {n} | " + (f"{r[0]:.4f} | {r[1]:.4f} | {max(r[0], r[1]):.4f} | {r[2]:.0f} | {r[3]} |" if r
                                           else "did not reach t = 50 | | | | |"))
     lines += ["", "The cheapest finished setting for each error level:", "", "| error at most | cheapest | wall s | error |",
