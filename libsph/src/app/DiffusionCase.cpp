@@ -2,6 +2,8 @@
 #include "sph/app/DiffusionCase.hpp"
 
 #include "sph/app/AnalyticComparison.hpp"
+#include "sph/app/OperatorPipeline.hpp"
+#include "sph/core/Expression.hpp"
 #include "sph/case/Geometry.hpp"
 #include "sph/formats/VtkWriter.hpp"
 #include "sph/linalg/Gmres.hpp"
@@ -86,15 +88,29 @@ bool isConstant(const std::string& expression) {
   }
 }
 
-// What the run holds: the cloud, the roles of its particles and the operator.
+// An expression of x, y, z, t (compiled once) and the particles it gives a value to.
+struct ParticleExpression {
+  std::unique_ptr<Expression> expression;
+  std::vector<Index> particles;
+  // out[i] = f(x_i, t) at the expression's particles; the others are left as they are
+  template <int D> void evaluate(const ParticleCloud<D>& cloud, double t, Eigen::VectorXd& out) const {
+    for (Index i : particles) {
+      const Vec<D> x = cloud.x(i);
+      out[i] = (*expression)(x[0], x[1], D == 3 ? x[D - 1] : 0.0, t);
+    }
+  }
+};
+
+// What the run holds: the cloud, the roles of its particles, the operator and the time-dependent values.
 template <int D> struct DiffusionProblem {
   ParticleCloud<D> cloud;
   Index n = 0;
-  std::vector<char> fluid;
-  std::vector<int> conditionOf; // per particle: index into physics.boundaryConditions, -1 for fluid
-  DiffusionMatrix A;            // div(K grad phi), fluid rows
-  DiffusionMatrix neumannTies;  // rows of Neumann particles: phi_w - sum psi phi_k (empty elsewhere)
-  Eigen::VectorXd neumannLength; // |x_w - m| per particle (0 elsewhere)
+  std::vector<char> fluid, dirichlet; // per particle; a particle that is neither is a Neumann one
+  DiffusionMatrix A;                  // div(K grad phi), fluid rows
+  DiffusionMatrix neumannTies;        // rows of Neumann particles: phi_w - sum psi phi_k (empty elsewhere)
+  Eigen::VectorXd neumannLength;      // |x_w - m| per Neumann particle (0 elsewhere)
+  std::vector<ParticleExpression> conditions; // per boundary condition: its value at its particles
+  ParticleExpression source;                  // at the fluid particles (none when the source is 0)
   double stencilSeconds = 0, matrixSeconds = 0, neighbourSeconds = 0;
 };
 
@@ -152,14 +168,23 @@ template <int D> DiffusionProblem<D> buildProblem(const Case& c, const Registry&
   std::map<int, int> conditionOfMarker;
   for (size_t k = 0; k < c.physics.boundaryConditions.size(); ++k) conditionOfMarker[c.physics.boundaryConditions[k].markerId] = int(k);
   P.fluid.assign(size_t(P.n), 1);
-  P.conditionOf.assign(size_t(P.n), -1);
+  P.dirichlet.assign(size_t(P.n), 0);
+  for (const auto& bc : c.physics.boundaryConditions) P.conditions.push_back({std::make_unique<Expression>(bc.value.components[0].value), {}});
+  const auto& source = c.physics.source.components[0].value;
+  if (!(isConstant(source) && std::stod(source) == 0)) P.source.expression = std::make_unique<Expression>(source);
   Index dirichlet = 0, neumann = 0;
-  for (Index i = 0; i < P.n; ++i)
-    if (auto it = conditionOfMarker.find(P.cloud.marker[size_t(i)]); it != conditionOfMarker.end()) {
-      P.fluid[size_t(i)] = 0;
-      P.conditionOf[size_t(i)] = it->second;
-      (c.physics.boundaryConditions[size_t(it->second)].dirichlet ? dirichlet : neumann) += 1;
+  for (Index i = 0; i < P.n; ++i) {
+    const auto it = conditionOfMarker.find(P.cloud.marker[size_t(i)]);
+    if (it == conditionOfMarker.end()) {
+      if (P.source.expression) P.source.particles.push_back(i);
+      continue;
     }
+    P.fluid[size_t(i)] = 0;
+    P.conditions[size_t(it->second)].particles.push_back(i);
+    const bool d = c.physics.boundaryConditions[size_t(it->second)].dirichlet;
+    P.dirichlet[size_t(i)] = d;
+    (d ? dirichlet : neumann) += 1;
+  }
   log << "diffusion: " << P.n << " particles (" << P.n - dirichlet - neumann << " fluid, " << dirichlet << " dirichlet, " << neumann
       << " neumann), " << D << "D, dx " << c.spacing() << ", h " << c.smoothingLength() << ", kernel " << c.schemes.kernelName << "\n";
 
@@ -183,12 +208,12 @@ template <int D> DiffusionProblem<D> buildProblem(const Case& c, const Registry&
   if (neumann > 0) {
     std::vector<Index> rows;
     std::vector<Vec<D>> mirrors;
-    for (Index i = 0; i < P.n; ++i) {
-      const int k = P.conditionOf[size_t(i)];
-      if (k < 0 || c.physics.boundaryConditions[size_t(k)].dirichlet) continue;
-      if (!P.cloud.hasVector("boundaryPoint"))
-        throw UserError(c.physics.boundaryConditions[size_t(k)].where, "a neumann condition needs boundary points",
+    for (size_t k = 0; k < P.conditions.size(); ++k)
+      if (!c.physics.boundaryConditions[k].dirichlet && !P.conditions[k].particles.empty() && !P.cloud.hasVector("boundaryPoint"))
+        throw UserError(c.physics.boundaryConditions[k].where, "a neumann condition needs boundary points",
                         "give the marker's particles by a box region with layers or a shape region, which place them");
+    for (Index i = 0; i < P.n; ++i) {
+      if (P.fluid[size_t(i)] || P.dirichlet[size_t(i)]) continue;
       const Vec<D> b = P.cloud.vector("boundaryPoint").row(i).transpose(), m = 2 * b - P.cloud.x(i);
       rows.push_back(i);
       mirrors.push_back(m);
@@ -213,24 +238,20 @@ template <int D> DiffusionProblem<D> buildProblem(const Case& c, const Registry&
   return P;
 }
 
-// The boundary particles' values at time t (Dirichlet: the value; Neumann: the right-hand side value |x_w - m|).
-template <int D> Eigen::VectorXd boundaryValues(const Case& c, const DiffusionProblem<D>& P, double t) {
+// The boundary particles' values at time t (Dirichlet: the value; Neumann: the right-hand side value |x_w - m|),
+// 0 at the fluid particles.
+template <int D> Eigen::VectorXd boundaryValues(const DiffusionProblem<D>& P, double t) {
   Eigen::VectorXd g = Eigen::VectorXd::Zero(P.n);
-  for (size_t k = 0; k < c.physics.boundaryConditions.size(); ++k) {
-    const auto& bc = c.physics.boundaryConditions[k];
-    const Eigen::VectorXd v = evaluateExpression<D>(bc.value.components[0].value, P.cloud, t, bc.value.components[0].where);
-    for (Index i = 0; i < P.n; ++i)
-      if (P.conditionOf[size_t(i)] == int(k)) g[i] = bc.dirichlet ? v[i] : v[i] * P.neumannLength[i];
-  }
+  for (const auto& condition : P.conditions) condition.evaluate(P.cloud, t, g);
+  for (Index i = 0; i < P.n; ++i)
+    if (!P.fluid[size_t(i)] && !P.dirichlet[size_t(i)]) g[i] *= P.neumannLength[i];
   return g;
 }
 
-template <int D> Eigen::VectorXd sourceValues(const Case& c, const DiffusionProblem<D>& P, double t) {
-  const auto& e = c.physics.source.components[0];
-  if (isConstant(e.value) && std::stod(e.value) == 0) return Eigen::VectorXd::Zero(P.n);
-  Eigen::VectorXd s = evaluateExpression<D>(e.value, P.cloud, t, e.where);
-  for (Index i = 0; i < P.n; ++i)
-    if (!P.fluid[size_t(i)]) s[i] = 0;
+// s(x, t) at the fluid particles, 0 elsewhere.
+template <int D> Eigen::VectorXd sourceValues(const DiffusionProblem<D>& P, double t) {
+  Eigen::VectorXd s = Eigen::VectorXd::Zero(P.n);
+  if (P.source.expression) P.source.evaluate(P.cloud, t, s);
   return s;
 }
 
@@ -239,7 +260,7 @@ template <int D> DiffusionMatrix systemMatrix(const DiffusionProblem<D>& P, Time
   Eigen::VectorXd fluidDiag(P.n), dirichletDiag(P.n);
   for (Index i = 0; i < P.n; ++i) {
     fluidDiag[i] = P.fluid[size_t(i)] ? 1.0 : 0.0;
-    dirichletDiag[i] = !P.fluid[size_t(i)] && P.neumannLength[i] == 0 ? 1.0 : 0.0;
+    dirichletDiag[i] = P.dirichlet[size_t(i)] ? 1.0 : 0.0;
   }
   DiffusionMatrix I(P.n, P.n);
   I.setIdentity();
@@ -286,10 +307,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
                         formatNumber(dtStable),
                     "lower deltaT or diffusionNumber (at most 1), or choose timeScheme crankNicolson or backwardEuler");
 
-  const std::string caseName = fs::path(c.dir).lexically_normal().filename().string().empty()
-                                   ? fs::path(c.dir).lexically_normal().parent_path().filename().string()
-                                   : fs::path(c.dir).lexically_normal().filename().string();
-  VtkSeriesWriter<D> vtk(c.path("VTK"), caseName);
+  VtkSeriesWriter<D> vtk(c.path("VTK"), caseName(c));
   std::vector<std::string> fields = c.control.writeFields;
   if (fields.empty())
     for (const auto& f : c.physics.fields) fields.push_back(f.name);
@@ -364,14 +382,14 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
 
   // the boundary values at the start
   {
-    const Eigen::VectorXd g = boundaryValues<D>(c, P, t0);
+    const Eigen::VectorXd g = boundaryValues<D>(P, t0);
     for (Index i = 0; i < P.n; ++i)
-      if (!P.fluid[size_t(i)] && P.neumannLength[i] == 0) phi[i] = g[i];
+      if (P.dirichlet[size_t(i)]) phi[i] = g[i];
   }
   double t = t0;
   if (scheme == TimeScheme::Steady) {
     prepare(0.0);
-    Eigen::VectorXd b = sourceValues<D>(c, P, t0) + boundaryValues<D>(c, P, t0);
+    Eigen::VectorXd b = sourceValues<D>(P, t0) + boundaryValues<D>(P, t0);
     solve(b, t0);
     steps = 1;
     log << "diffusion: steady solve: " << lastIterations << " iterations (" << pre->name() << ", " << solverName << ")\n";
@@ -379,38 +397,40 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   } else {
     output(t);
     auto lastPrint = std::chrono::steady_clock::now();
+    Eigen::VectorXd sNow = sourceValues<D>(P, t); // s at the start of the step (explicit, Crank-Nicolson)
     while (t < tEnd - 1e-12 * std::max(1.0, std::abs(tEnd))) {
       const double nextWrite = std::min(tEnd, t0 + writeEvery * (std::floor((t - t0) / writeEvery + 1e-9) + 1));
       const long k = std::max<long>(1, long(std::ceil((nextWrite - t) / dtWanted - 1e-9)));
       const double dt = (nextWrite - t) / double(k);
       for (long s = 0; s < k; ++s) {
         const double tn = t + dt;
+        Eigen::VectorXd sNew = sourceValues<D>(P, tn);
         if (scheme == TimeScheme::Explicit) {
-          const Eigen::VectorXd rate = P.A * phi + sourceValues<D>(c, P, t);
-          const Eigen::VectorXd g = boundaryValues<D>(c, P, tn);
+          const Eigen::VectorXd rate = P.A * phi + sNow;
+          const Eigen::VectorXd g = boundaryValues<D>(P, tn);
           for (Index i = 0; i < P.n; ++i)
             if (P.fluid[size_t(i)]) phi[i] += dt * rate[i];
           for (Index i = 0; i < P.n; ++i)
-            if (!P.fluid[size_t(i)] && P.neumannLength[i] == 0) phi[i] = g[i];
+            if (P.dirichlet[size_t(i)]) phi[i] = g[i];
           if (P.neumannTies.nonZeros() > 0) { // phi_w = psi phi + g (the ties read fluid values only)
             const Eigen::VectorXd tie = P.neumannTies * phi; // phi_w - psi phi
             for (Index i = 0; i < P.n; ++i)
-              if (P.neumannLength[i] > 0) phi[i] += g[i] - tie[i];
+              if (!P.fluid[size_t(i)] && !P.dirichlet[size_t(i)]) phi[i] += g[i] - tie[i];
           }
         } else {
           prepare(dt);
-          Eigen::VectorXd b = boundaryValues<D>(c, P, tn);
-          const Eigen::VectorXd sNew = sourceValues<D>(c, P, tn);
+          Eigen::VectorXd b = boundaryValues<D>(P, tn);
           if (scheme == TimeScheme::BackwardEuler) {
             for (Index i = 0; i < P.n; ++i)
               if (P.fluid[size_t(i)]) b[i] = phi[i] + dt * sNew[i];
           } else {
-            const Eigen::VectorXd Aphi = P.A * phi, sOld = sourceValues<D>(c, P, t);
+            const Eigen::VectorXd Aphi = P.A * phi;
             for (Index i = 0; i < P.n; ++i)
-              if (P.fluid[size_t(i)]) b[i] = phi[i] + 0.5 * dt * (Aphi[i] + sOld[i] + sNew[i]);
+              if (P.fluid[size_t(i)]) b[i] = phi[i] + 0.5 * dt * (Aphi[i] + sNow[i] + sNew[i]);
           }
           solve(b, tn);
         }
+        sNow = s + 1 == k ? sourceValues<D>(P, nextWrite) : std::move(sNew); // the next step starts at t
         t = s + 1 == k ? nextWrite : tn;
         ++steps;
         if (o.progress && std::chrono::duration<double>(std::chrono::steady_clock::now() - lastPrint).count() > 5) {
