@@ -309,13 +309,9 @@ int pointsImpl(const std::string& file, const std::vector<const ModelEntry*>& mo
     const std::vector<double>& diffusivity = base.diffusivity;
     const bool anisotropic = m->info.kind == OperatorKind::Hessian && !diffusivity.empty();
     if (anisotropic) {
-      Eigen::VectorXd v(cloud.size());
-      Eigen::VectorXd h(values.size());
-      for (Index i = 0; i < cloud.size(); ++i) {
-        for (size_t c = 0; c < values.size(); ++c) h[Index(c)] = values[c].second[i];
-        v[i] = doubleContraction(diffusivity.data(), h.data(), D);
-      }
-      values.emplace_back(kAnisotropicQuantity, std::move(v));
+      std::vector<Eigen::VectorXd> hessian;
+      for (const auto& [name, v] : values) hessian.push_back(v);
+      values.emplace_back(kAnisotropicQuantity, doubleContraction(diffusivity, hessian, D));
     }
     auto exact = [&](const std::string& quantity, const Vec<D>& x) {
       if (quantity != kAnisotropicQuantity) return field->exact(quantity, x);

@@ -122,8 +122,7 @@ TEST(AnisotropicDiffusion, HessianFormWithVariableKNeedsAQuadraticExactGradient)
 }
 
 TEST(AnisotropicDiffusion, DoubleContraction) {
-  Eigen::MatrixXd K(1, 3), H(1, 3);
-  K << 0.6, 0.6, -0.4;
-  H << 2.0, -1.0, 0.5;
+  const std::vector<double> K{0.6, 0.6, -0.4};
+  const std::vector<Eigen::VectorXd> H{Eigen::VectorXd::Constant(1, 2.0), Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Constant(1, 0.5)};
   EXPECT_DOUBLE_EQ(doubleContraction(K, H, 2)[0], 0.6 * 2.0 - 0.6 * 1.0 + 2 * -0.4 * 0.5);
 }

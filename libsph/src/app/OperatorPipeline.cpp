@@ -112,14 +112,7 @@ template <int D> void run(const Case& c, const Registry& registry, const RunOpti
       const auto outs = outputNames(t, D);
       std::vector<Eigen::VectorXd> res(outs.size());
       for (int q = 0; q < s.componentCount(); ++q) res[size_t(q)] = s.apply(q, in);
-      if (!t.diffusivity.empty()) { // K : H
-        Eigen::MatrixXd K(cloud.size(), s.componentCount()), H(cloud.size(), s.componentCount());
-        for (int q = 0; q < s.componentCount(); ++q) {
-          K.col(q).setConstant(t.diffusivity[size_t(q)]);
-          H.col(q) = res[size_t(q)];
-        }
-        res.back() = doubleContraction(K, H, D);
-      }
+      if (!t.diffusivity.empty()) res.back() = doubleContraction(t.diffusivity, res, D); // K : H
       for (size_t q = 0; q < outs.size(); ++q) cloud.scalar(outs[q]) = std::move(res[q]);
     } else if (vectorIn) {
       const typename ParticleCloud<D>::VectorField in = cloud.vector(t.input.value);

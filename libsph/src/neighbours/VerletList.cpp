@@ -33,8 +33,7 @@ NeighbourList<D> VerletList<D>::update(const ParticleCloud<D>& cloud, const Box<
     return buildNeighbourList<D>(cloud, box, s);
   }
   if (!reusable(cloud, box, s, 0.5 * skinUsed_)) {
-    candidates_ = searchPairs<D>(cloud, box, radius + skin, s.backend, s.rows,
-                                 candidates_.pairCount() > 0 ? candidates_.pairCount() : 0);
+    candidates_ = searchPairs<D>(cloud, box, radius + skin, s.backend, s.rows, candidates_.pairCount());
     searchedAt_ = cloud.position;
     h_ = s.h;
     kernel_ = s.kernel;

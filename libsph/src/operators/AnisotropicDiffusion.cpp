@@ -22,12 +22,14 @@ int tensorComponent(int d, int e, int D) {
   return 5;
 }
 
-Eigen::VectorXd doubleContraction(const Eigen::MatrixXd& K, const Eigen::MatrixXd& H, int dim) {
-  SPH_CHECK(K.cols() == tensorComponents(dim) && H.cols() == K.cols() && H.rows() == K.rows(), "tensor field shapes");
-  Eigen::VectorXd out(K.rows());
-  for (Index i = 0; i < K.rows(); ++i) {
-    const Eigen::VectorXd k = K.row(i).transpose(), h = H.row(i).transpose();
-    out[i] = doubleContraction(k.data(), h.data(), dim);
+Eigen::VectorXd doubleContraction(const std::vector<double>& K, const std::vector<Eigen::VectorXd>& H, int dim) {
+  const int m = tensorComponents(dim);
+  SPH_CHECK(int(K.size()) == m && int(H.size()) >= m, "K : H with " << K.size() << " and " << H.size() << " components in " << dim << "D");
+  Eigen::VectorXd out(H[0].size());
+  double h[6];
+  for (Index i = 0; i < out.size(); ++i) {
+    for (int c = 0; c < m; ++c) h[c] = H[size_t(c)][i];
+    out[i] = doubleContraction(K.data(), h, dim);
   }
   return out;
 }

@@ -75,12 +75,7 @@ template <int D> StudyResult run(const Registry& reg, const ModelEntry& model, c
     measure(names[size_t(k)], out[size_t(k)], [&](const Vec<D>& x) { return field.exact(names[size_t(k)], x); });
   if (model.info.kind == OperatorKind::Hessian && !c.diffusivity.empty()) {
     SPH_CHECK(int(c.diffusivity.size()) == tensorComponents(D), "diffusivity with " << c.diffusivity.size() << " components in " << D << "D");
-    Eigen::MatrixXd K(cloud.size(), tensorComponents(D)), H(cloud.size(), tensorComponents(D));
-    for (int q = 0; q < tensorComponents(D); ++q) {
-      K.col(q).setConstant(c.diffusivity[size_t(q)]);
-      H.col(q) = out[size_t(q)];
-    }
-    measure(kAnisotropicQuantity, doubleContraction(K, H, D), [&](const Vec<D>& x) {
+    measure(kAnisotropicQuantity, doubleContraction(c.diffusivity, out, D), [&](const Vec<D>& x) {
       Eigen::VectorXd h(tensorComponents(D));
       for (int q = 0; q < tensorComponents(D); ++q) h[q] = field.exact(names[size_t(q)], x);
       return doubleContraction(c.diffusivity.data(), h.data(), D);

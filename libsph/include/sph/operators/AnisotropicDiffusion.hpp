@@ -41,8 +41,9 @@ inline double doubleContraction(const double* K, const double* H, int dim) {
   for (int c = 0; c < tensorComponents(dim); ++c) s += (isMixedComponent(c, dim) ? 2.0 : 1.0) * K[c] * H[c];
   return s;
 }
-// K : H per particle from Hessian values (N x m, Hessian order) and K (N x m).
-Eigen::VectorXd doubleContraction(const Eigen::MatrixXd& K, const Eigen::MatrixXd& hessian, int dim);
+// K : H per particle for a constant K (m numbers) from the Hessian's components (the first m entries of hessian, each
+// a value per particle, in the Hessian order).
+Eigen::VectorXd doubleContraction(const std::vector<double>& K, const std::vector<Eigen::VectorXd>& hessian, int dim);
 
 // Rows of div(K grad phi) (rows with rowMask[i] != 0; the other rows are empty). hessian: the Hessian stencil (hessian
 // form only); gradient: the gradient stencil, with every row built (twoGradients applies it at the neighbours too);
