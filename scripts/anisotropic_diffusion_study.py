@@ -14,12 +14,11 @@ undershoot, build and solve seconds) and docs/results/anisotropicGaussian.png (e
 """
 import math
 import os
-import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plotting_env import ensure_matplotlib  # noqa: E402
-from diffusion_runs import ROOT, copy_case, run_case  # noqa: E402
+from case_runs import ROOT, copy_case, edit, run_diffusion_case  # noqa: E402
 
 VARIANTS = [("FULL_INVERSE2_HESSIAN", "hessian", "FULL_INVERSE2_HESSIAN"),
             ("FULL_INVERSE2_ROBUST_HESSIAN", "hessian", "FULL_INVERSE2_ROBUST_HESSIAN"),
@@ -40,13 +39,9 @@ def make_case(dim, eps, n, form, hessian, folder):
                 f"  - {{name: fluid, type: box, min: {[-HALF] * dim}, max: {[HALF] * dim}, marker: fluid, "
                 f"disorder: {{epsilon: {eps}, seed: 1}}}}\nmarkers:\n  edge: {{type: wall}}\n")
     control = os.path.join(folder, "system", "controlDict.yaml")
-    text = open(control).read()
-    text = re.sub(r"^deltaT:.*$", f"deltaT: {0.02 / (n / 2)!r}", text, flags=re.M)
-    text = re.sub(r"^writeInterval:.*$", "writeInterval: 0.02", text, flags=re.M)
-    open(control, "w").write(text)
-    schemes = os.path.join(folder, "system", "schemes.yaml")
-    text = re.sub(r"^hessian:.*$", f"hessian: {hessian}", open(schemes).read(), flags=re.M)
-    open(schemes, "w").write(text)
+    edit(control, r"^deltaT:.*$", f"deltaT: {0.02 / (n / 2)!r}")
+    edit(control, r"^writeInterval:.*$", "writeInterval: 0.02")
+    edit(os.path.join(folder, "system", "schemes.yaml"), r"^hessian:.*$", f"hessian: {hessian}")
     with open(os.path.join(folder, "system", "diffusion.yaml"), "w") as f:
         f.write(f"form: {form}\ntimeScheme: crankNicolson\nsolve: {{solver: gmres, preconditioner: ilu0, tolerance: 1.0e-10}}\n")
 
@@ -60,7 +55,7 @@ def main():
             for n in ns:
                 folder = os.path.join(out, f"{dim}d_eps{eps}_{name}_{n}")
                 make_case(dim, eps, n, form, hessian, folder)
-                r = run_case(folder)
+                r = run_diffusion_case(folder)
                 results[(dim, eps, name, n)] = r
                 print(f"{dim}D eps {eps} {name} n {n}: " + (f"RMS {r['rms']:.3e}, build {r['build']:.3f} s, solve {r['solve']:.3f} s"
                                                               if r else "FAILED"), flush=True)

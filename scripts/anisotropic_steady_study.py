@@ -9,12 +9,11 @@ docs/results/anisotropicSteady.md and docs/results/anisotropicSteady.png (error 
 """
 import math
 import os
-import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plotting_env import ensure_matplotlib  # noqa: E402
-from diffusion_runs import ROOT, copy_case, run_case  # noqa: E402
+from case_runs import ROOT, copy_case, edit, run_diffusion_case  # noqa: E402
 
 SIZES = [1e4, 3e4, 1e5, 3e5, 1e6]
 ILU_UP_TO = 1e5
@@ -23,12 +22,8 @@ ILU_UP_TO = 1e5
 def make_case(N, preconditioner, folder):
     copy_case("anisotropicSteady", folder)
     dx = 1.0 / round(math.sqrt(N / math.pi))  # the disk's radius a multiple of dx (rings dx apart)
-    geo = os.path.join(folder, "constant", "geometry.yaml")
-    text = re.sub(r"^spacing:.*$", f"spacing: {dx!r}", open(geo).read(), flags=re.M)
-    open(geo, "w").write(text)
-    d = os.path.join(folder, "system", "diffusion.yaml")
-    text = re.sub(r"preconditioner: \w+", f"preconditioner: {preconditioner}", open(d).read())
-    open(d, "w").write(text)
+    edit(os.path.join(folder, "constant", "geometry.yaml"), r"^spacing:.*$", f"spacing: {dx!r}")
+    edit(os.path.join(folder, "system", "diffusion.yaml"), r"preconditioner: \w+", f"preconditioner: {preconditioner}")
     return dx
 
 
@@ -46,7 +41,7 @@ def main():
                 continue
             folder = os.path.join(out, f"{pre}_{int(N)}")
             dx = make_case(N, pre, folder)
-            r = run_case(folder)
+            r = run_diffusion_case(folder)
             rows.append((N, pre, dx, r))
             print(f"N {N:.0e} {pre}: " + (f"RMS {r['rms']:.3e}, {r['iterations']} iterations, build {r['build']:.2f} s, "
                                          f"solve {r['solve']:.2f} s" if r else "FAILED (see log.txt)"), flush=True)

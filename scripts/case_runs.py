@@ -1,6 +1,7 @@
-"""Shared helper of the diffusion study scripts: copy a shipped case, run it, read its results."""
+"""Shared helpers of the study scripts: copy a shipped case, edit its files, run a diffusion case and read its results."""
 import csv
 import os
+import re
 import shutil
 import subprocess
 
@@ -16,7 +17,16 @@ def copy_case(name, folder):
         shutil.copytree(os.path.join(ROOT, "cases", name, part), os.path.join(folder, part))
 
 
-def run_case(folder, threads=2):
+def edit(path, pattern, replacement):
+    """Replace the one match of pattern (multiline) in the file; a file without exactly one is an error."""
+    text = open(path).read()
+    new, count = re.subn(pattern, replacement, text, flags=re.M)
+    if count != 1:
+        raise SystemExit(f"{path}: expected one match of {pattern!r}, found {count}")
+    open(path, "w").write(new)
+
+
+def run_diffusion_case(folder, threads=2):
     """Run sphRun on the folder; None if it failed, else the last history row's error, the largest undershoot,
     the iterations of the last solve and the timings."""
     out = subprocess.run([BIN, "-case", folder, "-threads", str(threads), "--no-progress"], capture_output=True, text=True)

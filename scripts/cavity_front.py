@@ -14,16 +14,13 @@ cheapest setting for each error level) and docs/results/cavityFront.png (wall ti
 """
 import os
 import re
-import shutil
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plotting_env import ensure_matplotlib  # noqa: E402
+from case_runs import BIN, ROOT, copy_case, edit  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BIN = os.path.join(os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")), "bin", "sphRun")
-CASE = os.path.join(ROOT, "cases", "lidDrivenCavityRe1000")
 LEVELS = [0.03, 0.02, 0.015, 0.0125, 0.01]
 
 
@@ -32,10 +29,7 @@ def option(name, default):
 
 
 def make_run(folder, n, model):
-    if os.path.exists(folder):
-        shutil.rmtree(folder)
-    for part in ("system", "constant"):
-        shutil.copytree(os.path.join(CASE, part), os.path.join(folder, part))
+    copy_case("lidDrivenCavityRe1000", folder)
     dx = 100.0 / n
     w = 3 * dx
     geo = os.path.join(folder, "constant", "geometry.yaml")
@@ -46,14 +40,6 @@ def make_run(folder, n, model):
     if model == "EDGE_CUBIC":
         edit(os.path.join(folder, "system", "solver.yaml"), r"^ppe:\n", "ppe:\n  preconditioner: ilut\n")
 
-
-def edit(path, pattern, replacement):
-    """Replace the one match of pattern (multiline) in the file; a file without exactly one is an error."""
-    text = open(path).read()
-    new, count = re.subn(pattern, replacement, text, flags=re.M)
-    if count != 1:
-        raise SystemExit(f"cavity_front.py: {path}: expected one match of {pattern!r}, found {count}")
-    open(path, "w").write(new)
 
 
 def result(folder):
