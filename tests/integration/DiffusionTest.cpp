@@ -1,7 +1,8 @@
 // The `diffusion` application end to end (sph/app/DiffusionCase.hpp), on the shipped cases with changed spacing:
-//  - the anisotropic Gaussian converges at second order on an eps = 0.2 cloud with FULL_INVERSE2_HESSIAN and beats
-//    the two-gradients baseline at equal particle count; negative control: backward Euler with dt ~ dx is first order;
-//  - the explicit scheme, within its Gershgorin time step, matches Crank-Nicolson;
+//  - the anisotropic Gaussian converges at second order on an eps = 0.2 cloud with FULL_INVERSE2_HESSIAN, in 2D and
+//    3D, and beats the two-gradients baseline at equal particle count; negative control: backward Euler with dt ~ dx
+//    is first order;
+//  - the explicit scheme, within its Gershgorin time step, approaches Crank-Nicolson at first order in time;
 //  - the steady ratio-1000 problem converges at second order;
 //  - a Neumann face holds its normal derivative (negative control: the wrong value moves the solution);
 //  - bad input is refused with a located one-line error.
@@ -76,6 +77,31 @@ TEST(Diffusion, AnisotropicGaussianConvergesAtSecondOrderAndBeatsTwoGradients) {
   const double be160 = gaussianError(160, 0.2, "hessian", "backwardEuler", 0.001, "be_160");
   EXPECT_LT(order(be80, be160), 1.3) << be80 << " " << be160;
   EXPECT_GT(order(be80, be160), 0.7) << be80 << " " << be160;
+}
+
+// The 3D case (cases/anisotropicGaussian3D, all six components of K : grad grad phi) at 16^3 and 32^3: second order.
+TEST(Diffusion, AnisotropicGaussian3DConvergesAtSecondOrder) {
+  double e[2];
+  for (int k = 0; k < 2; ++k) {
+    const int n = k == 0 ? 16 : 32;
+    const double dx = 2.0 / n, f = 1 + 3 * dx;
+    std::ostringstream g, step;
+    g.precision(17);
+    step.precision(17);
+    step << "deltaT: " << 0.04 / n;
+    g << "spacing: " << dx << "\ndomain: {min: [" << -f << ", " << -f << ", " << -f << "], max: [" << f << ", " << f << ", " << f
+      << "]}\nregions:\n  - {name: frame, type: box, min: [" << -f << ", " << -f << ", " << -f << "], max: [" << f << ", " << f << ", "
+      << f << "], marker: edge}\n  - {name: fluid, type: box, min: [-1, -1, -1], max: [1, 1, 1], marker: fluid, disorder: {epsilon: 0.2, "
+      << "seed: 1}}\nmarkers:\n  edge: {type: wall}\n";
+    const fs::path dir = caseCopy("anisotropicGaussian3D", "test-tmp/DiffusionTest/gauss3d_" + std::to_string(n),
+                                  {{"system/controlDict.yaml", {{"deltaT", step.str()}, {"writeInterval", "writeInterval: 0.02"}}}});
+    writeText(dir / "constant" / "geometry.yaml", g.str());
+    const RunResult r = sphRun("-case '" + dir.string() + "' -threads 2 --no-progress");
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    e[k] = lastHistoryValue(dir, "phi_error_rms");
+  }
+  EXPECT_GE(order(e[0], e[1]), 1.8) << e[0] << " " << e[1]; // measured 1.98e-3 -> 4.89e-4 (2.02)
+  EXPECT_LT(e[1], 6e-4);
 }
 
 // Forward Euler's time error is first order: at a tenth of the time step it is a tenth as far from Crank-Nicolson
