@@ -213,8 +213,12 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
                                    : fs::path(c.dir).lexically_normal().filename().string();
   VtkSeriesWriter<D> vtk(c.path("VTK"), caseName);
   std::vector<std::string> fields = c.control.writeFields;
-  if (fields.empty()) fields = s.parameters.flag("shifting.enabled") ? std::vector<std::string>{"velocity", "pressure", "shift"}
-                                          : std::vector<std::string>{"velocity", "pressure"};
+  const bool freeSurface = solver.runs("freeSurface");
+  if (fields.empty()) {
+    fields = {"velocity", "pressure"};
+    if (s.parameters.flag("shifting.enabled")) fields.push_back("shift");
+    if (freeSurface) fields.push_back(kFreeSurfaceField);
+  }
   {
     // Every requested output field must be one this case produces (e.g. "shift" only exists with shifting on).
     std::vector<UserError> bad;
@@ -246,7 +250,8 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     } else {
       if (resumed) log << "restart: " << logPath << " is missing or shorter than at the checkpoint; it restarts here\n";
       steplog.open(logPath, std::ios::trunc);
-      steplog << "step,time,dt,kinetic_energy,max_speed,ppe_iterations,ppe_residual,ill_conditioned_rows,wall_reflections,seconds\n";
+      steplog << "step,time,dt,kinetic_energy,max_speed,ppe_iterations,ppe_residual,ill_conditioned_rows,wall_reflections,seconds"
+              << (freeSurface ? ",fluid_volume" : "") << "\n";
     }
   }
 
@@ -312,7 +317,9 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     steplog << info.step << ',' << info.time << ',' << info.dt << ',' << info.kineticEnergy << ',' << info.maxSpeed << ','
             << info.ppeIterations << ',' << info.ppeResidual << ',' << info.illConditionedRows << ','
-            << info.wallReflections << ',' << secs << '\n';
+            << info.wallReflections << ',' << secs;
+    if (freeSurface) steplog << ',' << std::setprecision(10) << info.fluidVolume << std::setprecision(6);
+    steplog << '\n';
 
     const HealthVerdict health = checkHealth<D>(cloud, isFluid, s.domain, info, limits);
     if (!health.healthy()) {

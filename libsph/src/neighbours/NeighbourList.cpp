@@ -205,6 +205,29 @@ NeighbourList<D> filterNeighbourList(const PairPattern& candidates, const Partic
   return withKernel(s.kernel, [&](auto kernelTag) { return filter<D, decltype(kernelTag)>(candidates, cloud, box, s); });
 }
 
+template <int D> void NeighbourList<D>::dropNeighbours(const std::vector<char>& drop) {
+  Index out = 0;
+  for (Index i = 0; i < size(); ++i) {
+    const Index from = offset[size_t(i)], to = offset[size_t(i) + 1];
+    offset[size_t(i)] = out;
+    for (Index q = from; q < to; ++q) {
+      if (drop[size_t(neighbour[size_t(q)])]) continue;
+      neighbour[size_t(out)] = neighbour[size_t(q)];
+      rij.col(out) = rij.col(q);
+      w[out] = w[q];
+      gradWFactor[out] = gradWFactor[q];
+      ++out;
+    }
+  }
+  offset.back() = out;
+  neighbour.resize(size_t(out));
+  rij.conservativeResize(D, out);
+  w.conservativeResize(out);
+  gradWFactor.conservativeResize(out);
+}
+template void NeighbourList<2>::dropNeighbours(const std::vector<char>&);
+template void NeighbourList<3>::dropNeighbours(const std::vector<char>&);
+
 template NeighbourList<2> buildNeighbourList<2>(const ParticleCloud<2>&, const Box<2>&, const NeighbourSettings&);
 template NeighbourList<3> buildNeighbourList<3>(const ParticleCloud<3>&, const Box<3>&, const NeighbourSettings&);
 template PairPattern searchPairs<2>(const ParticleCloud<2>&, const Box<2>&, double, NeighbourBackend, const std::vector<char>*, Index);

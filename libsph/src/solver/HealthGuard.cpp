@@ -74,7 +74,10 @@ HealthVerdict checkHealth(const ParticleCloud<D>& cloud, const std::vector<char>
   if (!info.neighbourCount.empty()) {
     auto count = [&](Index i) { return info.neighbourCount[size_t(i)]; };
     if (particles("neighbour count",
-                  [&](Index i) { return count(i) < lim.minNeighbours || count(i) > lim.maxNeighbours; },
+                  [&](Index i) {
+                    const bool truncated = !info.truncatedSupport.empty() && info.truncatedSupport[size_t(i)];
+                    return (count(i) < lim.minNeighbours && !truncated) || count(i) > lim.maxNeighbours;
+                  },
                   [&](Index i) {
                     return std::to_string(count(i)) + " neighbours, bounds [" + std::to_string(lim.minNeighbours) + ", " +
                            std::to_string(lim.maxNeighbours) + "]";

@@ -116,6 +116,7 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
   cloud_.vector("velocity");
   cloud_.scalar("pressure");
   if (pv.flag("shifting.enabled")) cloud_.vector("shift");
+  if (pv.flag("freeSurface.enabled")) cloud_.scalar(kFreeSurfaceField);
   if (!impl_->state.ppeLaplacian->rowModelNames().empty()) cloud_.scalar(kLaplacianModelField);
   impl_->state.pressureGuess = cloud_.scalar("pressure");
   impl_->state.preconditioner = makePressurePreconditioner(pv.choice("ppe.preconditioner"), cloud_.size(), D);
@@ -139,6 +140,10 @@ template <int D> std::vector<std::string> IsphSolver<D>::activeModules() const {
   if (reorderParticles_) m.push_back("cellOrder");
   for (const auto& [name, module] : impl_->modules) m.push_back(module->describe());
   return m;
+}
+
+template <int D> bool IsphSolver<D>::runs(const std::string& module) const {
+  return std::any_of(impl_->modules.begin(), impl_->modules.end(), [&](const auto& m) { return m.first == module; });
 }
 
 template <int D> std::vector<std::string> IsphSolver<D>::ppeLaplacianRowModels() const {

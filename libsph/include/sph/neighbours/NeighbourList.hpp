@@ -58,6 +58,9 @@ public:
   double r(Index p) const { return rij.col(p).norm(); }
   Vec<D> gradW(Index p) const { return gradWFactor[p] * rij.col(p); }
 
+  // Removes every pair (i, j) with drop[j] != 0 from every row (keeping the order of the others).
+  void dropNeighbours(const std::vector<char>& drop);
+
   // Frees r_ij, w and grad w, keeping the CSR pattern (offset, neighbour) that stencils built on this list refer
   // to: for a caller that has built everything it needs from the pair geometry (IsphSolver, before the PPE).
   void releasePairGeometry() {

@@ -7,7 +7,8 @@
 //      one spacing);
 //   4. every fluid particle's neighbour count within [minNeighbours, maxNeighbours] (defaultNeighbourBounds:
 //      at least the (D+1)(D+2)/2 points a second-order local fit needs, at most 3 times the count of a regular
-//      lattice in the support);
+//      lattice in the support); the lower bound is waived on a free surface (StepInfo::truncatedSupport), where
+//      a droplet with few neighbours is spray, not a failure;
 //   5. finite sums of kinetic energy and of fluid volume;
 //   6. PPE converged (a residual up to maxPpeResidual is tolerated).
 // The verdict carries a one-line message "step N (t = T): <field> is not healthy at particle i (x = ...,

@@ -30,6 +30,10 @@
 //      but the divergence of u^n+1, -(1 - theta)/theta that of u^n, is then no longer damped.
 //   7. shifting    dr_i = -D grad C_i, grad C_i = sum_j V_j [1 + R (w_ij/W(dx))^n] grad w_ij, D = A h |u_i| dt,
 //                  |dr_i| <= maxShift dx; then u_i += dr_i . grad u_i, p_i += dr_i . grad p_i
+// A scene with a free surface (freeSurface.enabled; sph/solver/modules/FreeSurface.cpp) finds the surface after
+// step 1; its particles take the Dirichlet rows p_i = p_s in step 5 (no null space, so no zero-mean term and no
+// mean removal), the layer below it shifts along the surface only (dr -= (dr . n) n), and isolated particles
+// (spray) move ballistically.
 // Step modules that a case does not need (shifting off, no body force, no viscosity) are not run.
 #pragma once
 #include "sph/boundary/BoundaryCondition.hpp"
@@ -47,6 +51,8 @@ namespace sph {
 // built each particle's row: the index into those names, -1 for a particle without a row (a wall). Present only
 // with such a model.
 inline constexpr const char* kLaplacianModelField = "laplacianModel";
+// The output field of a free-surface scene: 0 interior, 1 near the surface, 2 on it, 3 isolated (spray).
+inline constexpr const char* kFreeSurfaceField = "freeSurface";
 
 // What a scene gives the solver from its case files: the physics, the kernel and models, the time-step limits.
 // The solver's own controls (system/solver.yaml) are declared by the modules that read them, each in its own
@@ -112,6 +118,8 @@ struct StepInfo {
   Index wallReflections = 0; // fluid particles put back inside after crossing a wall face
   bool neighbourSearch = true; // this step's neighbour list came from a new search (not the kept Verlet list)
   std::vector<int> neighbourCount; // per particle: neighbours in this step's list (for the health guard)
+  std::vector<char> truncatedSupport; // per particle: on a free surface (the guard waives the lower neighbour bound)
+  double fluidVolume = -1;            // free-surface scenes: the fluid's volume (FreeSurface.cpp); < 0 not measured
   StepTimings timings;
 };
 
@@ -129,6 +137,7 @@ public:
   const std::vector<char>& isFluid() const { return isFluid_; }
   // The modules the step runs, in order, as the log shows them: "neighbours", "viscosity(FULL_INVERSE2)", ...
   std::vector<std::string> activeModules() const;
+  bool runs(const std::string& module) const; // the step includes the module registered under this name
   // The ways the PPE Laplacian builds a row, as kLaplacianModelField numbers them (empty: one way).
   std::vector<std::string> ppeLaplacianRowModels() const;
   double kineticEnergy() const;

@@ -50,6 +50,26 @@ template <int D> struct SolverState {
   int preconditionerIterations = 0; // iterations of the first solve after the last refresh
 };
 
+// Where a fluid particle lies relative to a free surface (sph/solver/modules/FreeSurface.cpp); the output field
+// kFreeSurfaceField (IsphSolver.hpp) holds the number.
+enum class SurfaceLayer : unsigned char {
+  Interior = 0, // full kernel support
+  Near = 1,     // within the support radius of a surface particle: shifted along the surface only
+  Surface = 2,  // on the surface: a Dirichlet row p = p_surface in the PPE
+  Isolated = 3  // spray, too few neighbours for a local fit: moves ballistically (no pressure gradient, no viscosity)
+};
+
+// The free-surface module's findings for one step, in cell order (empty: the scene has no free surface).
+template <int D> struct FreeSurfaceLayers {
+  std::vector<SurfaceLayer> layer;                 // per particle (walls: Interior)
+  Eigen::Matrix<double, D, Eigen::Dynamic> normal; // outward unit normal of Near, Surface and Isolated particles
+  double pressure = 0;                             // the surface's pressure
+  double offset = 0; // where it holds: at offset along n from a surface particle's centre (the PPE's surface rows)
+  bool empty() const { return layer.empty(); }
+  bool dirichlet(Index i) const { return !layer.empty() && layer[size_t(i)] >= SurfaceLayer::Surface; }
+  bool nearSurface(Index i) const { return !layer.empty() && layer[size_t(i)] != SurfaceLayer::Interior; }
+};
+
 // One step's working data, in cell order.
 template <int D> struct StepState {
   StepState(const IsphSettings<D>& s, SolverState<D>& sv, const Boundaries<D>& b, ParticleCloud<D>& c, StepInfo& i)
@@ -71,6 +91,7 @@ template <int D> struct StepState {
   std::optional<typename ParticleCloud<D>::VectorField> predicted; // u* (predictor terms add to it)
   Eigen::VectorXd divergence;                                       // of the velocity the projection corrects
   std::array<Eigen::VectorXd, D> pressureGradient;                  // grad p of this step (shifting's correction)
+  FreeSurfaceLayers<D> surface;                                     // scenes with a free surface (else empty)
 
   // u*, starting from u (with its wall values) the first time it is asked for.
   typename ParticleCloud<D>::VectorField& predictedVelocity() {

@@ -46,15 +46,52 @@ struct ConstrainedOperator {
 struct PpeSystem {
   PpeMatrix A;
   Eigen::VectorXd b, w, rowSign; // right-hand side, zero-mean weights, -1 on fluid rows and +1 on wall rows
-  double fluidDiagonal = 1;      // mean fluid diagonal: the scale of the wall rows and of the constraint
+  double fluidDiagonal = 1;      // mean fluid diagonal: the scale of the wall and Dirichlet rows
+  double constraint = 1;         // the zero-mean term's scale: fluidDiagonal, or 0 with Dirichlet rows (no null space)
 };
 
-template <class Ties, class WallRhs, class Volume>
+// The free surface's rows (FreeSurface.cpp): p = p_s at the distance `offset` outside each surface particle along its
+// normal n, p_i + offset n . grad p_i = p_s, with the gradient stencil a (offset 0: p_i = p_s at its centre);
+// p_i = p_s at isolated particles.
+template <int D> struct SurfaceRows {
+  const FreeSurfaceLayers<D>& layers;
+  const Stencil& gradient;
+  double offset = 0;
+  bool extrapolates(Index i) const { return offset > 0 && layers.layer[size_t(i)] == SurfaceLayer::Surface && dominant[size_t(i)]; }
+  std::vector<char> dominant; // per particle: its extrapolated row is diagonally dominant (else it takes p_i = p_s)
+  SurfaceRows(const FreeSurfaceLayers<D>& l, const Stencil& g, double o) : layers(l), gradient(g), offset(o) {
+    dominant.assign(l.layer.size(), 0);
+    if (offset <= 0) return;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < Index(l.layer.size()); ++i) {
+      if (l.layer[size_t(i)] != SurfaceLayer::Surface) continue;
+      double d = 1, off = 0;
+      for (Index p = g.begin(i); p < g.end(i); ++p) {
+        const double c = coefficient(i, p);
+        d -= c;
+        off += std::abs(c);
+      }
+      dominant[size_t(i)] = d >= off;
+    }
+  }
+  // offset n . a_ij of pair p of row i
+  double coefficient(Index i, Index p) const {
+    double v = 0;
+    for (int k = 0; k < D; ++k) v += layers.normal(k, i) * gradient.weight(k, p);
+    return offset * v;
+  }
+};
+
+// Rows of the PPE: fluid rows hold the Laplacian stencil, except the free surface's Dirichlet rows (`surface`; no
+// layers without a free surface); wall rows hold their mirror ties.
+template <int D, class Ties, class WallRhs, class Volume>
 PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const std::vector<Index>& walls,
                       const Ties& ties, const Eigen::VectorXd& div, double rhoOverDt, WallRhs wallRhs,
-                      const Volume& volume) {
+                      const Volume& volume, const SurfaceRows<D>& surface) {
   const Index n = lap.rows();
   PpeSystem sys;
+  auto laplacianRow = [&](Index i) { return fluid[size_t(i)] && !surface.layers.dirichlet(i); };
+  const Stencil& grad = surface.gradient;
   std::vector<Index> wallSlot(size_t(n), -1);
   for (size_t k = 0; k < walls.size(); ++k) wallSlot[size_t(walls[k])] = Index(k);
   // Filled in place in the matrix's own CSR arrays (no second copy at the peak of the step).
@@ -63,29 +100,42 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
   outer[0] = 0;
   for (Index i = 0; i < n; ++i) {
     const Index k = wallSlot[size_t(i)];
-    const Index len = fluid[size_t(i)] ? lap.end(i) - lap.begin(i) + 1
-                      : k >= 0          ? ties.offset[size_t(k) + 1] - ties.offset[size_t(k)] + 1
-                                        : 1;
+    const Index len = laplacianRow(i)            ? lap.end(i) - lap.begin(i) + 1
+                      : k >= 0                    ? ties.offset[size_t(k) + 1] - ties.offset[size_t(k)] + 1
+                      : surface.extrapolates(i)   ? grad.end(i) - grad.begin(i) + 1
+                                                  : 1;
     outer[size_t(i) + 1] = outer[size_t(i)] + int(len);
   }
   sys.A.resizeNonZeros(outer[n]);
   int* inner = sys.A.innerIndexPtr();
   double* value = sys.A.valuePtr();
   Eigen::VectorXd diag = Eigen::VectorXd::Zero(n);
+  // Row i of a stencil s, entry c_p = coefficient(p) per pair: off-diagonal c_p, diagonal d, in column order.
+  auto stencilRow = [&](const Stencil& s, Index i, int q, auto coefficient, double d) {
+    bool placed = false;
+    for (Index p = s.begin(i); p < s.end(i); ++p) {
+      if (!placed && s.neighbour(p) > i) { inner[size_t(q)] = int(i); value[size_t(q++)] = d; placed = true; }
+      inner[size_t(q)] = s.neighbour(p);
+      value[size_t(q++)] = coefficient(p);
+    }
+    if (!placed) { inner[size_t(q)] = int(i); value[size_t(q)] = d; }
+  };
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     int q = outer[size_t(i)];
-    if (fluid[size_t(i)]) { // -(Laplacian row): off-diagonal -a_ij, diagonal +sum_j a_ij, inserted in column order
+    if (laplacianRow(i)) { // -(Laplacian row): off-diagonal -a_ij, diagonal +sum_j a_ij
       double d = 0;
       for (Index p = lap.begin(i); p < lap.end(i); ++p) d += lap.weight(0, p);
       diag[i] = d;
-      bool placed = false;
-      for (Index p = lap.begin(i); p < lap.end(i); ++p) {
-        if (!placed && lap.neighbour(p) > i) { inner[size_t(q)] = int(i); value[size_t(q++)] = d; placed = true; }
-        inner[size_t(q)] = lap.neighbour(p);
-        value[size_t(q++)] = -lap.weight(0, p);
-      }
-      if (!placed) { inner[size_t(q)] = int(i); value[size_t(q)] = d; }
+      stencilRow(lap, i, q, [&](Index p) { return -lap.weight(0, p); }, d);
+    } else if (surface.extrapolates(i)) { // p_i + offset sum_j (n . a_ij) (p_j - p_i) (unscaled here)
+      auto c = [&](Index p) { return surface.coefficient(i, p); };
+      double d = 1;
+      for (Index p = grad.begin(i); p < grad.end(i); ++p) d -= c(p);
+      stencilRow(grad, i, q, c, d);
+    } else if (fluid[size_t(i)]) { // Dirichlet row p_i (unscaled here)
+      inner[size_t(q)] = int(i);
+      value[size_t(q)] = 1.0;
     } else { // wall tie p_w - sum psi_wk p_k (unscaled here), sorted by column
       std::vector<std::pair<int, double>> row{{int(i), 1.0}};
       const Index k = wallSlot[size_t(i)];
@@ -104,7 +154,7 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
   sys.b = Eigen::VectorXd::Zero(n);
   double meanB = 0;
   for (Index i = 0; i < n; ++i)
-    if (fluid[size_t(i)]) {
+    if (laplacianRow(i)) {
       fluidDiag += std::abs(diag[i]);
       sys.w[i] = volume[i];
       totalVolume += volume[i];
@@ -114,15 +164,17 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
       ++nf;
     }
   fluidDiag = nf > 0 && fluidDiag > 0 ? fluidDiag / double(nf) : 1.0;
-  meanB /= double(std::max<Index>(nf, 1));
+  const bool nullSpace = surface.layers.empty(); // Dirichlet rows fix the constant
+  meanB = nullSpace ? meanB / double(std::max<Index>(nf, 1)) : 0.0;
   sys.w /= totalVolume > 0 ? totalVolume : 1.0;
   sys.fluidDiagonal = fluidDiag;
+  sys.constraint = nullSpace ? fluidDiag : 0.0;
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) { // row by row, no sums: parallel
-    if (fluid[size_t(i)]) { sys.b[i] = -(sys.b[i] - meanB); continue; } // zero-mean, negated with the row
+    if (laplacianRow(i)) { sys.b[i] = -(sys.b[i] - meanB); continue; } // zero-mean, negated with the row
     for (int q = outer[size_t(i)]; q < outer[size_t(i) + 1]; ++q) value[size_t(q)] *= fluidDiag;
     const Index k = wallSlot[size_t(i)];
-    sys.b[i] = k >= 0 ? fluidDiag * wallRhs(size_t(k)) : 0.0;
+    sys.b[i] = fluid[size_t(i)] ? fluidDiag * surface.layers.pressure : k >= 0 ? fluidDiag * wallRhs(size_t(k)) : 0.0;
   }
   return sys;
 }
@@ -218,7 +270,20 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   auto& p = X.scalar("pressure");
   auto& us = st.predictedVelocity();
   st.neighbours.releasePairGeometry(); // the PPE phase does not hold r_ij, w and the grad-w factor
+  // Wall values of u*: the boundary-condition extension of u* - dt g, plus dt g. The body force's increment is
+  // uniform and divergence-free, and the wall ties' dp/dn = rho g . n balances it at the wall; reflected with the
+  // velocity, it would put a divergence of 2 dt |g . n| / (2 d) into the fluid next to a wall normal to g (the
+  // still tank's pressure came out twice the hydrostatic one).
+  const Vec<D> gdt = dt * s_.bodyForce;
+  const bool bodyForceAtWalls = gdt.squaredNorm() > 0 && !walls.empty();
+  if (bodyForceAtWalls)
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+      if (fluid[size_t(i)]) us.row(i) -= gdt.transpose();
   st.extendToWalls(us);
+  if (bodyForceAtWalls)
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) us.row(i) += gdt.transpose();
   // theta projection (step 5-6): the PPE makes w = u^n + theta (u^n+1 - u^n) divergence-free
   const double theta = theta_;
   const Eigen::VectorXd div = theta == 1.0 ? divergence(grad, us) : divergence(grad, u + theta * (us - u));
@@ -238,9 +303,9 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
                                       const Vec<D> f = s_.bodyForce - im.wallAcceleration[k];
                                       return rho * f.dot(X.x(walls[k]) - mirror[k]);
                                     },
-                                    X.volume);
+                                    X.volume, SurfaceRows<D>{st.surface, grad, st.surface.offset});
   const Eigen::VectorXd& b = sys.b;
-  const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.fluidDiagonal};
+  const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.constraint};
   st.split("ppeAssembly");
   // BiCGSTAB (sph/linalg/Bicgstab.hpp) or GMRES (Gmres.hpp) with a preconditioner (ilu0, ilut or amg, PressurePreconditioner.hpp) that is
   // reused for several steps: the particles move by a fraction of dx per step, so an earlier step's
@@ -300,11 +365,13 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   } else {
     pn.setZero();
   }
-  double meanP = 0;
-  Index nf = 0;
-  for (Index i = 0; i < n; ++i)
-    if (fluid[size_t(i)]) { meanP += pn[i]; ++nf; }
-  pn.array() -= meanP / double(std::max<Index>(nf, 1));
+  if (st.surface.empty()) { // a pressure known up to a constant: zero fluid mean
+    double meanP = 0;
+    Index nf = 0;
+    for (Index i = 0; i < n; ++i)
+      if (fluid[size_t(i)]) { meanP += pn[i]; ++nf; }
+    pn.array() -= meanP / double(std::max<Index>(nf, 1));
+  }
   p = pn;
   // the two pressures swap their storage: these long-lived vectors are not reallocated at every step
   std::swap(im.lastPressure, im.pressureGuess);

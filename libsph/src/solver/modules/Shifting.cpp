@@ -2,7 +2,9 @@
 //  "shiftingGradient" at 250: the concentration gradient while the neighbour list still holds the pair geometry,
 //      grad C_i = sum_j V_j [1 + R (w_ij / W(dx))^n] grad w_ij   (fluid rows);
 //  "shifting" at 600: the shift dr_i = -A h |u_i| dt grad C_i, limited to maxShift dx, and the Taylor correction of
-//      the moved particle's values, u_i += dr_i . grad u_i, p_i += dr_i . grad p_i.
+//      the moved particle's values, u_i += dr_i . grad u_i, p_i += dr_i . grad p_i. At a free surface the shift of
+//      the surface and the layer below has its normal component removed, dr -= (dr . n) n (Lind et al. 2012), so
+//      the surface stays sharp and shifting does not push particles out of it; isolated particles are not shifted.
 #include "sph/solver/StepModule.hpp"
 
 #include <cmath>
@@ -75,6 +77,10 @@ public:
     for (Index i = 0; i < n; ++i) {
       if (!fluid[size_t(i)]) continue;
       Vec<D> dr = -A_ * st.h * u.row(i).norm() * st.dt * st.concentrationGradient.col(i);
+      if (st.surface.nearSurface(i)) { // along the free surface only (Lind et al. 2012); spray not at all
+        const Vec<D> nrm = st.surface.normal.col(i);
+        dr = st.surface.layer[size_t(i)] == SurfaceLayer::Isolated ? Vec<D>::Zero() : Vec<D>(dr - dr.dot(nrm) * nrm);
+      }
       const double lim = maxShift_ * s.dx, len = dr.norm();
       if (len > lim) dr *= lim / len;
       shift.row(i) = dr.transpose();

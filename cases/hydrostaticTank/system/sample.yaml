@@ -1,0 +1,4 @@
+analytic:
+  - name: hydrostatic_pressure
+    field: pressure
+    expression: "1 - y"

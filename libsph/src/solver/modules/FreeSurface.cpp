@@ -1,0 +1,181 @@
+// Step modules of a free surface, in scenes that declare one (solver.yaml freeSurface.enabled):
+//
+//  "freeSurface" at 150, on the step's neighbour list:
+//    - Dry walls: a wall particle with no fluid particle within dx of its mirror point (a wall above the water) is
+//      taken out of the neighbour list, so that the fluid's stencils see air there, not the wall's extrapolated
+//      values (a still tank with walls above the water stays at rest to rounding with this, and crept up its walls
+//      at ~1e-3 sqrt(g H) and blew up at t sqrt(g/H) = 16 without it). Its field value is -1.
+//    - Each fluid particle's layer (SurfaceLayer, StepModule.hpp):
+//    - Isolated: fewer neighbours than the (D+1)(D+2)/2 points a second-order local fit needs (spray).
+//    - Surface: the smallest eigenvalue of the renormalisation matrix
+//          M_i = sum_j V_j grad w_ij (x) r_ij      (r_ij = x_j - x_i; M_i = I with full support)
+//      below `threshold` (Marrone et al. 2010, J. Comput. Phys. 229:3652, without their scan-region test). On a
+//      lattice the top row has lambda 0.5-0.6 and the rows below 0.95 or more (the still-tank test measures it).
+//      Wall particles are part of the support, so a particle next to a wall is not taken for a surface one.
+//    - Near: a particle with a Surface or Isolated particle in its support.
+//    The outward normal of Surface and Isolated particles is n_i = -sum_j V_j grad w_ij / |...|; a Near particle
+//    takes the normal of its nearest surface neighbour. The field kFreeSurfaceField holds the layer's number.
+//    The fluid volume for log.csv is sum_i V_i with V_i = 1 / sum_j w_ij (self included, walls too) where the
+//    support is full (Interior) and the particle's own volume V_i^0 elsewhere, where the kernel sum is truncated.
+//  "spray" at 210, after the stencils: the gradient and viscous-Laplacian rows of Isolated particles are emptied,
+//    so that spray has no pressure gradient and no viscous term and moves ballistically under the body force.
+// The pressure projection gives Surface and Isolated particles the Dirichlet row p = freeSurface.pressure (the PPE
+// then has no null space and no zero-mean constraint), and shifting takes the normal component out of the shift of
+// every non-Interior particle (Lind et al. 2012, J. Comput. Phys. 231:1499).
+#include "sph/solver/StepModule.hpp"
+
+#include <Eigen/Eigenvalues>
+
+namespace sph {
+
+SPH_PARAMETERS(kSolverSection,
+               ParameterGroup("freeSurface", "free surface", 150)
+                   .flag("enabled", false, "the scene has a free surface: detect it every step, p = pressure on it")
+                   .number("pressure", 0.0, "pressure on the free surface (the ambient pressure)")
+                   .number("threshold", 0.75,
+                           "a particle is on the surface when the smallest eigenvalue of its renormalisation matrix "
+                           "sum_j V_j grad w_ij (x) r_ij is below this (1 with full support; Marrone et al. 2010)",
+                           ParameterRange().greaterThan(0).lessThan(1))
+                   .choice("condition", "particleEdge", {"particleEdge", "particleCentre"},
+                           "where p = pressure holds: particleEdge, dx/2 outside a surface particle along its normal "
+                           "(the edge of its volume: p_i + (dx/2) n . grad p_i = pressure, exact for a linear "
+                           "pressure), or particleCentre, p_i = pressure (the surface dx/2 too low: an error of rho g "
+                           "dx/2 in the hydrostatic pressure)"));
+
+template <int D> class FreeSurfaceDetection : public StepModule<D> {
+public:
+  FreeSurfaceDetection(double pressure, double threshold, double offset) : pressure_(pressure), threshold_(threshold), offset_(offset) {}
+  static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
+    const ParameterValues& p = scene.settings.parameters;
+    if (!p.flag("freeSurface.enabled")) return nullptr;
+    const double offset = p.choice("freeSurface.condition") == "particleEdge" ? 0.5 * scene.settings.dx : 0.0;
+    return std::make_unique<FreeSurfaceDetection>(p.number("freeSurface.pressure"), p.number("freeSurface.threshold"), offset);
+  }
+  std::string describe() const override {
+    return "freeSurface(lambda < " + formatNumber(threshold_) + ", p = " + formatNumber(pressure_) +
+           (offset_ > 0 ? " at the particles' edge" : " at the particles' centres") + ")";
+  }
+  void run(StepState<D>& st) override {
+    const auto& nl = st.neighbours;
+    const auto& fluid = st.solver.fluid;
+    const auto& V = st.cloud.volume;
+    const Index n = st.n;
+    auto& fs = st.surface;
+    fs.pressure = pressure_;
+    fs.offset = offset_;
+    fs.layer.assign(size_t(n), SurfaceLayer::Interior);
+    fs.normal = Eigen::Matrix<double, D, Eigen::Dynamic>::Zero(D, n);
+    const Index fitPoints = (D + 1) * (D + 2) / 2;
+    const std::vector<char> dry = dryWalls(st);
+    if (!st.solver.walls.empty()) st.neighbours.dropNeighbours(dry);
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      if (!fluid[size_t(i)]) continue;
+      Eigen::Matrix<double, D, D> M = Eigen::Matrix<double, D, D>::Zero();
+      Vec<D> g = Vec<D>::Zero();
+      for (Index q = nl.begin(i); q < nl.end(i); ++q) {
+        const Vec<D> gw = V[nl.neighbour[size_t(q)]] * nl.gradW(q);
+        M += gw * nl.rij.col(q).transpose();
+        g += gw;
+      }
+      const bool isolated = nl.count(i) < fitPoints;
+      bool surface = isolated;
+      if (!isolated) {
+        const Eigen::Matrix<double, D, D> sym = 0.5 * (M + M.transpose());
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> eig;
+        eig.computeDirect(sym, Eigen::EigenvaluesOnly);
+        surface = eig.eigenvalues()[0] < threshold_;
+      }
+      if (!surface) continue;
+      fs.layer[size_t(i)] = isolated ? SurfaceLayer::Isolated : SurfaceLayer::Surface;
+      const double len = g.norm();
+      if (len > 0) fs.normal.col(i) = -g / len;
+    }
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      if (!fluid[size_t(i)] || fs.layer[size_t(i)] != SurfaceLayer::Interior) continue;
+      double best = 1e300;
+      for (Index q = nl.begin(i); q < nl.end(i); ++q) {
+        const Index j = nl.neighbour[size_t(q)];
+        if (fs.layer[size_t(j)] < SurfaceLayer::Surface) continue;
+        const double r2 = nl.rij.col(q).squaredNorm();
+        if (r2 < best) {
+          best = r2;
+          fs.normal.col(i) = fs.normal.col(j);
+        }
+      }
+      if (best < 1e300) fs.layer[size_t(i)] = SurfaceLayer::Near;
+    }
+    // (the second pass reads only Surface and Isolated entries, which it does not write: no race)
+    auto& flag = st.cloud.scalar(kFreeSurfaceField);
+    auto& truncated = st.info.truncatedSupport;
+    truncated.assign(size_t(n), 0);
+    double volume = 0;
+    for (Index i = 0; i < n; ++i) { // serial: the same sum for every thread count
+      flag[i] = dry[size_t(i)] ? -1.0 : double(static_cast<unsigned char>(fs.layer[size_t(i)]));
+      if (!fluid[size_t(i)]) continue;
+      truncated[size_t(st.solver.order[size_t(i)])] = fs.dirichlet(i);
+      if (fs.layer[size_t(i)] != SurfaceLayer::Interior) {
+        volume += V[i];
+        continue;
+      }
+      double sum = nl.selfW;
+      for (Index q = nl.begin(i); q < nl.end(i); ++q) sum += nl.w[q];
+      volume += 1.0 / sum;
+    }
+    st.info.fluidVolume = volume;
+  }
+
+private:
+  // Per particle: a wall particle without a fluid particle within dx of its mirror point.
+  static std::vector<char> dryWalls(const StepState<D>& st) {
+    const auto& sv = st.solver;
+    std::vector<char> dry(size_t(st.n), 0);
+    if (sv.walls.empty()) return dry;
+    std::vector<Index> fluid;
+    for (Index i = 0; i < st.n; ++i)
+      if (sv.fluid[size_t(i)]) fluid.push_back(i);
+    const Index nf = Index(fluid.size()), nw = Index(sv.walls.size());
+    ParticleCloud<D> points(nf + nw); // the fluid, then the mirror points
+    for (Index k = 0; k < nf; ++k) points.setX(k, st.cloud.x(fluid[size_t(k)]));
+    for (Index k = 0; k < nw; ++k) points.setX(nf + k, sv.mirror[size_t(k)]);
+    std::vector<char> rows(size_t(nf + nw), 0);
+    std::fill(rows.begin() + nf, rows.end(), 1);
+    const PairPattern pairs = searchPairs<D>(points, st.settings.domain, st.settings.dx, st.settings.backend, &rows);
+#pragma omp parallel for schedule(static)
+    for (Index k = 0; k < nw; ++k) {
+      bool wet = false;
+      for (Index q = pairs.offset[size_t(nf + k)]; q < pairs.offset[size_t(nf + k) + 1] && !wet; ++q) wet = pairs.neighbour[size_t(q)] < nf;
+      dry[size_t(sv.walls[size_t(k)])] = !wet;
+    }
+    return dry;
+  }
+  double pressure_, threshold_, offset_;
+};
+
+template <int D> class SprayRows : public StepModule<D> {
+public:
+  static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
+    return scene.settings.parameters.flag("freeSurface.enabled") ? std::make_unique<SprayRows>() : nullptr;
+  }
+  std::string describe() const override { return "spray(ballistic)"; }
+  static void empty(Stencil& s, Index i) {
+    for (int c = 0; c < s.componentCount(); ++c)
+      for (Index p = s.begin(i); p < s.end(i); ++p) s.weight(c, p) = 0.0;
+  }
+  void run(StepState<D>& st) override {
+    const auto& fs = st.surface;
+    for (Index i = 0; i < st.n; ++i) {
+      if (fs.layer[size_t(i)] != SurfaceLayer::Isolated) continue;
+      empty(st.gradient, i);
+      empty(st.ppeLaplacian, i); // its PPE row is the Dirichlet one; as the viscous Laplacian it gives no term
+      if (st.viscousLaplacian == &st.ownViscousLaplacian) empty(st.ownViscousLaplacian, i);
+    }
+  }
+};
+
+SPH_STEP_MODULE(FreeSurfaceDetection, "freeSurface", 150,
+                "free-surface detection: the surface, the layer below it and isolated particles (scenes with a free surface)");
+SPH_STEP_MODULE(SprayRows, "spray", 210, "isolated particles' gradient and viscous rows emptied: spray moves ballistically");
+
+} // namespace sph
