@@ -11,6 +11,7 @@
 #include "sph/solver/HealthGuard.hpp"
 #include "sph/solver/IsphSolver.hpp"
 #include "sph/app/LineSampler.hpp"
+#include "sph/app/Probes.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -235,10 +236,14 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     }
     for (const auto& cmp : c.sample.analytic) // checked now, not after the run
       if (auto problem = comparisonFieldProblem<D>(cmp, cloud)) bad.push_back(std::move(*problem));
+    for (auto& problem : Probes<D>(c, s.hOverDx * s.dx).fieldProblems(cloud)) bad.push_back(std::move(problem));
     if (!bad.empty()) throw UserErrors(std::move(bad));
   }
   LineSampler<D> sampler(c, s.hOverDx * s.dx);
   fs::create_directories(c.path("postProcessing"));
+  Probes<D> probes(c, s.hOverDx * s.dx);
+  probes.open(resumed ? std::optional<double>(tResume) : std::nullopt);
+  if (!resumed) probes.sample(t0, cloud, isFluid);
   const std::string logPath = c.path("postProcessing/log.csv");
   std::ofstream steplog;
   {
@@ -314,6 +319,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     st.total += info.timings;
     ++stepsRun;
     neighbourSearches += info.neighbourSearch;
+    probes.sample(info.time, cloud, isFluid);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     steplog << info.step << ',' << info.time << ',' << info.dt << ',' << info.kineticEnergy << ',' << info.maxSpeed << ','
             << info.ppeIterations << ',' << info.ppeResidual << ',' << info.illConditionedRows << ','

@@ -321,8 +321,27 @@ Schema sampleSchema(int dim) {
                 "exact field: muparser expression in x, y, z, t (a list of D for a vector field), at the final time")
       .optional("zeroMean", Spec::boolean(), false,
                 "subtract the fluid's volume-weighted mean from both fields first (a pressure known up to a constant)");
+  Schema point;
+  point.required("name", Spec::string(), "column name in postProcessing/probes.csv")
+      .required("position", Spec::listOf(Spec::number()).length(n), "the point (on a wall surface too: wall particles are sources)")
+      .optional("field", Spec::string(), "pressure", "scalar or vector field")
+      .optional("component", component, 0, "component of a vector field");
+  Schema front;
+  front.required("name", Spec::string(), "column name in postProcessing/probes.csv")
+      .required("start", Spec::listOf(Spec::number()).length(n), "a point of the line, where the distance is 0")
+      .required("direction", Spec::listOf(Spec::number()).length(n), "the line's direction (normalised)")
+      .required("width", Spec::number().greaterThan(0),
+                "fluid particles within this distance of the line count; the front is the farthest one's distance "
+                "along it plus dx/2 (the edge of its volume)");
+  Schema probes;
+  probes.optional("interval", Spec::number().atLeast(0), 0.0, "simulation time between rows (0: every step)")
+      .optional("points", Spec::listOf(Spec::mapping(point)), std::vector<std::string>{}, "point probes")
+      .optional("fronts", Spec::listOf(Spec::mapping(front)), std::vector<std::string>{},
+                "front probes: how far the fluid reaches along a line (a dam break's surge front along the floor)");
   Schema s;
-  s.optional("interpolation", Spec::oneOf({"linear", "quadratic"}), "linear",
+  s.optional("probes", Spec::mapping(probes),
+             "time series of point values and fronts in postProcessing/probes.csv (isph)")
+      .optional("interpolation", Spec::oneOf({"linear", "quadratic"}), "linear",
              "MLS fit of the line probes: linear (an O(h^2) smoothing bias where the field is curved, e.g. -h^2/2 "
              "u'' at a velocity peak) or quadratic (exact for quadratic fields)")
       .optional("lines", Spec::listOf(Spec::mapping(line)), std::vector<std::string>{}, "line probes")
@@ -788,8 +807,46 @@ void checkDiffusionCase(Case& c, Errors& errors) {
                           "give it one in constant/physics.yaml: boundaryConditions: {" + m.name + ": {type: dirichlet, value: ...}}");
 }
 
+void extractProbes(MapView m, ProbeSettings& s, Errors& errors) {
+  s.interval = m.num("interval", 0.0);
+  std::set<std::string> names;
+  auto named = [&](const MapView& v, const std::string& name) {
+    if (v.has("name") && !names.insert(name).second) errors.emplace_back(v.where("name"), "duplicate probe name '" + name + "'");
+  };
+  const YAML::Node points = m.get("points");
+  for (size_t i = 0; points.IsSequence() && i < points.size(); ++i) {
+    const MapView v{points[i], m.file, m.keyOf("points") + "[" + std::to_string(i) + "]"};
+    if (!v.node.IsMap()) continue;
+    PointProbe p;
+    p.name = v.str("name", "point" + std::to_string(i));
+    p.position = v.nums("position");
+    p.field = v.str("field", "pressure");
+    p.component = int(v.integer("component", 0));
+    p.whereField = v.where("field");
+    named(v, p.name);
+    s.points.push_back(std::move(p));
+  }
+  const YAML::Node fronts = m.get("fronts");
+  for (size_t i = 0; fronts.IsSequence() && i < fronts.size(); ++i) {
+    const MapView v{fronts[i], m.file, m.keyOf("fronts") + "[" + std::to_string(i) + "]"};
+    if (!v.node.IsMap()) continue;
+    FrontProbe f;
+    f.name = v.str("name", "front" + std::to_string(i));
+    f.start = v.nums("start");
+    f.direction = v.nums("direction");
+    f.width = v.num("width", 1.0);
+    double len = 0;
+    for (double d : f.direction) len += d * d;
+    if (v.has("direction") && !(len > 0)) errors.emplace_back(v.where("direction"), "the direction must not be zero");
+    for (double& d : f.direction) d /= len > 0 ? std::sqrt(len) : 1.0;
+    named(v, f.name);
+    s.fronts.push_back(std::move(f));
+  }
+}
+
 void extractSample(MapView m, const std::string& caseDir, SampleSettings& s, Errors& errors) {
   s.interpolationOrder = m.str("interpolation", "linear") == "quadratic" ? 2 : 1;
+  if (m.has("probes")) extractProbes(m.sub("probes"), s.probes, errors);
   const YAML::Node analytic = m.get("analytic");
   for (size_t i = 0; analytic.IsSequence() && i < analytic.size(); ++i) {
     const MapView a{analytic[i], m.file, m.keyOf("analytic") + "[" + std::to_string(i) + "]"};

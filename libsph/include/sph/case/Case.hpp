@@ -204,7 +204,26 @@ struct AnalyticComparison {
   bool zeroMean = false; // subtract the volume-weighted fluid mean from both first
   ErrorLocation whereField;
 };
+// system/sample.yaml `probes`: time series, one row per sampling time in postProcessing/probes.csv.
+struct PointProbe { // a field's value at a point, interpolated as the line probes are (wall particles included)
+  std::string name, field = "pressure";
+  std::vector<double> position; // D entries
+  int component = 0;
+  ErrorLocation whereField;
+};
+struct FrontProbe { // the farthest fluid particle along a line: max (x_i - start) . d over |offset from the line| < width
+  std::string name;
+  std::vector<double> start, direction; // D entries each; direction is normalised
+  double width = 0;
+};
+struct ProbeSettings {
+  double interval = 0; // simulation time between rows (0: every step)
+  std::vector<PointProbe> points;
+  std::vector<FrontProbe> fronts;
+  bool empty() const { return points.empty() && fronts.empty(); }
+};
 struct SampleSettings {
+  ProbeSettings probes;
   std::vector<SampleLine> lines;
   std::vector<AnalyticComparison> analytic;
   int interpolationOrder = 1; // MLS order of the line probes: 1 (linear) or 2 (quadratic)

@@ -6,16 +6,32 @@
 // w's boundary point b_w; it is reflected through the tangent plane there, its normal velocity set to the wall
 // particle's, and counted too. Then the wall particles take their boundary-condition values of the final
 // velocity (for output and probes).
+// With wallClearance c > 0 the same holds for a particle closer than c dx to a wall: it is reflected through the
+// plane at c dx from the wall. A free-surface flow needs it where a film one or two particles thick runs along a
+// wall: every particle of the film is on the surface, with a Dirichlet pressure row, so nothing in the pressure
+// solve keeps the film off the wall, and a particle that reaches the wall's surface sits between the wall
+// particles and their mirror points, where the ties and the PPE become singular (the dam break's front blew up
+// so at a / dx = 25 with c = 0).
 #include "sph/solver/StepModule.hpp"
 
 #include <cmath>
 
 namespace sph {
 
+SPH_PARAMETERS(kSolverSection,
+               ParameterGroup("", "fluid kept off the walls", 700)
+                   .number("wallClearance", 0.0,
+                           "fluid particles closer than this to a wall (in units of dx) are reflected back to it, "
+                           "their normal velocity set to the wall's (0: only particles that crossed a wall)",
+                           ParameterRange().atLeast(0).atMost(0.5)));
+
 template <int D> class DomainKeeping : public StepModule<D> {
 public:
-  static std::unique_ptr<StepModule<D>> create(const StepScene<D>&) { return std::make_unique<DomainKeeping>(); }
-  std::string describe() const override { return "domain"; }
+  explicit DomainKeeping(double clearance) : clearance_(clearance) {}
+  static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
+    return std::make_unique<DomainKeeping>(scene.settings.parameters.number("wallClearance"));
+  }
+  std::string describe() const override { return clearance_ > 0 ? "domain(wall clearance " + formatNumber(clearance_) + " dx)" : "domain"; }
 
   // r with each periodic component taken to its nearest image.
   static Vec<D> minimumImage(const Box<D>& box, Vec<D> r) {
@@ -28,7 +44,7 @@ public:
   }
 
   // Fluid particles beyond the surface of their nearest wall neighbour, put back (see the file's comment).
-  static Index throughCurvedWalls(StepState<D>& st) {
+  static Index throughCurvedWalls(StepState<D>& st, double gap) {
     auto& X = st.cloud;
     const auto& fluid = st.solver.fluid;
     const auto& nl = st.neighbours;
@@ -52,7 +68,7 @@ public:
       const Vec<D> n = offset.normalized();
       // x_i - b_w through the wall particle, so that a pair across a periodic boundary is measured as its image
       const Vec<D> fromSurface = minimumImage(st.settings.domain, Vec<D>(X.x(i) - X.x(nearest))) + offset;
-      const double beyond = fromSurface.dot(n);
+      const double beyond = fromSurface.dot(n) + gap; // past the plane at `gap` from the surface
       if (!(beyond > 0)) continue;
       X.position.row(i) -= (2 * beyond) * n.transpose();
       const double un = u.row(i).dot(n.transpose()), uw = u.row(nearest).dot(n.transpose());
@@ -68,15 +84,16 @@ public:
     const auto& fluid = st.solver.fluid;
     auto& u = X.vector("velocity");
     Index reflections = 0;
+    const double gap = clearance_ * s_.dx;
     for (int d = 0; d < D; ++d) {
-      const double lo = s_.domain.lo[d], hi = s_.domain.hi[d], L = hi - lo;
+      const double L = s_.domain.hi[d] - s_.domain.lo[d], lo = s_.domain.lo[d] + gap, hi = s_.domain.hi[d] - gap;
 #pragma omp parallel for schedule(static) reduction(+ : reflections)
       for (Index i = 0; i < n; ++i) {
         if (!fluid[size_t(i)]) continue;
         double& x = X.position(i, d);
         if (s_.domain.periodic[d]) {
-          if (x < lo) x += L;
-          else if (x >= hi) x -= L;
+          if (x < s_.domain.lo[d]) x += L;
+          else if (x >= s_.domain.hi[d]) x -= L;
         } else if (x < lo || x > hi) {
           x = x < lo ? std::min(2 * lo - x, lo + 0.5 * s_.dx) : std::max(2 * hi - x, hi - 0.5 * s_.dx);
           u(i, d) = 0.0;
@@ -84,10 +101,13 @@ public:
         }
       }
     }
-    if (!st.solver.walls.empty()) reflections += throughCurvedWalls(st);
+    if (!st.solver.walls.empty()) reflections += throughCurvedWalls(st, gap);
     st.info.wallReflections = reflections;
     st.extendToWalls(u);
   }
+
+private:
+  double clearance_;
 };
 
 SPH_STEP_MODULE(DomainKeeping, "domain", 700, "periodic wrap, and fluid that crossed a wall put back inside");

@@ -1,16 +1,22 @@
 // Step modules of a free surface, in scenes that declare one (solver.yaml freeSurface.enabled):
 //
 //  "freeSurface" at 150, on the step's neighbour list:
-//    - Dry walls: a wall particle with no fluid particle within dx of its mirror point (a wall above the water) is
-//      taken out of the neighbour list, so that the fluid's stencils see air there, not the wall's extrapolated
-//      values (a still tank with walls above the water stays at rest to rounding with this, and crept up its walls
-//      at ~1e-3 sqrt(g H) and blew up at t sqrt(g/H) = 16 without it). Its field value is -1.
+//    - Dry walls: a wall particle with no fluid particle within dx of its boundary point (a wall above the water, or
+//      ahead of a surge front; all the layers under a thin film stay wet) is taken out of the neighbour list, so
+//      that the fluid's stencils see air there, not the wall's extrapolated values. With them a still tank with
+//      walls above the water crept up its walls at ~1e-3 sqrt(g H) and blew up at t sqrt(g/H) = 16; giving them
+//      the air's pressure instead left it at 2e-2 sqrt(g H). Its field value is -1.
 //    - Each fluid particle's layer (SurfaceLayer, StepModule.hpp):
 //    - Isolated: fewer neighbours than the (D+1)(D+2)/2 points a second-order local fit needs (spray).
 //    - Surface: the smallest eigenvalue of the renormalisation matrix
 //          M_i = sum_j V_j grad w_ij (x) r_ij      (r_ij = x_j - x_i; M_i = I with full support)
-//      below `threshold` (Marrone et al. 2010, J. Comput. Phys. 229:3652, without their scan-region test). On a
-//      lattice the top row has lambda 0.5-0.6 and the rows below 0.95 or more (the still-tank test measures it).
+//      below `threshold` (Marrone et al. 2010, J. Comput. Phys. 229:3652), unless lambda >= 0.2 and a neighbour j
+//      lies in their scan region along the normal, with T = x_i + h n_i and tau the tangent(s):
+//          |x_j - x_i| >= sqrt(2) h  and  |x_j - T| < h,   or   |x_j - x_i| < sqrt(2) h  and  |n.(x_j - T)| + |tau.(x_j - x_i)| < h
+//      (a cone of half-angle 45 degrees about n, capped by the disc): then the particle borders a void inside the
+//      fluid, not the surface (without the test the
+//      dam break's disordered floor layer was flagged in patches, with p = 0 inside the fluid). On a lattice the top
+//      row has lambda 0.5-0.6 and the rows below 0.95 or more (the still-tank test measures it).
 //      Wall particles are part of the support, so a particle next to a wall is not taken for a surface one.
 //    - Near: a particle with a Surface or Isolated particle in its support.
 //    The outward normal of Surface and Isolated particles is n_i = -sum_j V_j grad w_ij / |...|; a Near particle
@@ -79,17 +85,29 @@ public:
         g += gw;
       }
       const bool isolated = nl.count(i) < fitPoints;
-      bool surface = isolated;
+      double lambda = 0;
       if (!isolated) {
         const Eigen::Matrix<double, D, D> sym = 0.5 * (M + M.transpose());
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> eig;
         eig.computeDirect(sym, Eigen::EigenvaluesOnly);
-        surface = eig.eigenvalues()[0] < threshold_;
+        lambda = eig.eigenvalues()[0];
+        if (!(lambda < threshold_)) continue;
       }
-      if (!surface) continue;
-      fs.layer[size_t(i)] = isolated ? SurfaceLayer::Isolated : SurfaceLayer::Surface;
       const double len = g.norm();
-      if (len > 0) fs.normal.col(i) = -g / len;
+      const Vec<D> nrm = len > 0 ? Vec<D>(-g / len) : Vec<D>::Zero();
+      if (!isolated && lambda >= 0.2 && len > 0) { // a neighbour in the scan region makes it a void's edge
+        const double h = nl.h;
+        const Vec<D> T = h * nrm;
+        bool occupied = false;
+        for (Index q = nl.begin(i); q < nl.end(i) && !occupied; ++q) {
+          const Vec<D> r = nl.rij.col(q);
+          const double along = nrm.dot(r), across = (r - along * nrm).norm();
+          occupied = r.squaredNorm() >= 2 * h * h ? (r - T).squaredNorm() < h * h : std::abs(along - h) + across < h;
+        }
+        if (occupied) continue;
+      }
+      fs.layer[size_t(i)] = isolated ? SurfaceLayer::Isolated : SurfaceLayer::Surface;
+      fs.normal.col(i) = nrm;
     }
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
@@ -127,7 +145,7 @@ public:
   }
 
 private:
-  // Per particle: a wall particle without a fluid particle within dx of its mirror point.
+  // Per particle: a wall particle without a fluid particle within dx of its boundary point.
   static std::vector<char> dryWalls(const StepState<D>& st) {
     const auto& sv = st.solver;
     std::vector<char> dry(size_t(st.n), 0);
@@ -136,9 +154,10 @@ private:
     for (Index i = 0; i < st.n; ++i)
       if (sv.fluid[size_t(i)]) fluid.push_back(i);
     const Index nf = Index(fluid.size()), nw = Index(sv.walls.size());
-    ParticleCloud<D> points(nf + nw); // the fluid, then the mirror points
+    ParticleCloud<D> points(nf + nw); // the fluid, then the walls' boundary points
+    const auto& b = st.cloud.vector("boundaryPoint");
     for (Index k = 0; k < nf; ++k) points.setX(k, st.cloud.x(fluid[size_t(k)]));
-    for (Index k = 0; k < nw; ++k) points.setX(nf + k, sv.mirror[size_t(k)]);
+    for (Index k = 0; k < nw; ++k) points.setX(nf + k, b.row(sv.walls[size_t(k)]).transpose());
     std::vector<char> rows(size_t(nf + nw), 0);
     std::fill(rows.begin() + nf, rows.end(), 1);
     const PairPattern pairs = searchPairs<D>(points, st.settings.domain, st.settings.dx, st.settings.backend, &rows);

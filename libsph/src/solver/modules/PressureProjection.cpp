@@ -100,10 +100,10 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
   outer[0] = 0;
   for (Index i = 0; i < n; ++i) {
     const Index k = wallSlot[size_t(i)];
-    const Index len = laplacianRow(i)            ? lap.end(i) - lap.begin(i) + 1
-                      : k >= 0                    ? ties.offset[size_t(k) + 1] - ties.offset[size_t(k)] + 1
-                      : surface.extrapolates(i)   ? grad.end(i) - grad.begin(i) + 1
-                                                  : 1;
+    const Index len = laplacianRow(i)          ? lap.end(i) - lap.begin(i) + 1
+                      : surface.extrapolates(i) ? grad.end(i) - grad.begin(i) + 1
+                      : k >= 0                  ? ties.offset[size_t(k) + 1] - ties.offset[size_t(k)] + 1
+                                                : 1;
     outer[size_t(i) + 1] = outer[size_t(i)] + int(len);
   }
   sys.A.resizeNonZeros(outer[n]);
@@ -133,7 +133,7 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
       double d = 1;
       for (Index p = grad.begin(i); p < grad.end(i); ++p) d -= c(p);
       stencilRow(grad, i, q, c, d);
-    } else if (fluid[size_t(i)]) { // Dirichlet row p_i (unscaled here)
+    } else if (fluid[size_t(i)]) { // Dirichlet row p_i (unscaled here): surface, spray
       inner[size_t(q)] = int(i);
       value[size_t(q)] = 1.0;
     } else { // wall tie p_w - sum psi_wk p_k (unscaled here), sorted by column
