@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -362,4 +363,45 @@ TEST(SphRun, LaplacianParametersAreCheckedAgainstTheModel) {
   writeText(dir / "system" / "schemes.yaml", schemes);
   const Result good = runCase(dir, "--validate");
   EXPECT_EQ(good.exitCode, 0) << good.err;
+}
+
+// Free-surface detection (sph/solver/modules/FreeSurface.cpp) on the still tank of cases/hydrostaticTank with spray
+// above it: one lone particle and a 2 x 2 droplet. After one step exactly the top row of the water is on the
+// surface (2), the two rows below it near the surface (1), the rest interior (0); both drops are isolated (3), and
+// the health guard does not stop the run for their few neighbours; walls above the water are dry (-1).
+TEST(SphRun, FreeSurfaceFlagsTheTopRowAndTheSpray) {
+  const fs::path dir = copyCase(kSource / "cases" / "hydrostaticTank", "freeSurfaceFlags");
+  std::string geometry = readText(dir / "constant" / "geometry.yaml");
+  const std::string water = "  - {name: water,";
+  ASSERT_NE(geometry.find(water), std::string::npos);
+  geometry.replace(geometry.find(water), 0,
+                   "  - {name: lone, type: box, min: [0.5, 1.125], max: [0.525, 1.15], marker: fluid}\n"
+                   "  - {name: droplet, type: box, min: [0.2, 1.1], max: [0.25, 1.15], marker: fluid}\n");
+  writeText(dir / "constant" / "geometry.yaml", geometry);
+  const Result r = runCase(dir, "-endTime 0.0065 -threads 1 --no-progress");
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  const auto poly = readVtp(dir / "VTK" / "freeSurfaceFlags_000001.vtp");
+  vtkDataArray* layer = poly->GetPointData()->GetArray("freeSurface");
+  vtkDataArray* marker = poly->GetPointData()->GetArray("marker");
+  ASSERT_NE(layer, nullptr);
+  const double dx = 0.025;
+  std::map<int, int> count; // expected layer -> particles checked
+  int dryWalls = 0;
+  for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) {
+    double x[3];
+    poly->GetPoint(i, x);
+    const int got = int(layer->GetComponent(i, 0));
+    if (marker->GetComponent(i, 0) != 0) { // a wall: dry above the water (no fluid within dx of its boundary point)
+      dryWalls += got == -1;
+      EXPECT_EQ(got == -1, x[1] > 1.0) << "wall at " << x[0] << ", " << x[1];
+      continue;
+    }
+    const int want = x[1] > 1.05 ? 3 : x[1] > 1 - dx ? 2 : x[1] > 1 - 3 * dx ? 1 : 0;
+    EXPECT_EQ(got, want) << "fluid at " << x[0] << ", " << x[1];
+    ++count[want];
+  }
+  EXPECT_EQ(count[3], 5);  // the lone particle and the droplet
+  EXPECT_EQ(count[2], 40); // the top row
+  EXPECT_EQ(count[1], 80);
+  EXPECT_GT(dryWalls, 0);
 }

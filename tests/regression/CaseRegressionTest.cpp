@@ -319,3 +319,91 @@ TEST(Regression, NavierSlipPluginGivesTheSlipChannelProfile) {
   runCase(d);
   expectProfileNotControl(d, "Navier slip", "slipChannel", "noSlipChannel");
 }
+
+namespace {
+// postProcessing/probes.csv: the header's names and one row of numbers per sampling time.
+struct ProbeTable {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  std::vector<double> column(const std::string& name) const {
+    std::vector<double> c;
+    const size_t k = size_t(std::find(names.begin(), names.end(), name) - names.begin());
+    for (const auto& r : rows) c.push_back(k < r.size() ? r[k] : NAN);
+    return c;
+  }
+};
+ProbeTable readProbes(const fs::path& file) {
+  ProbeTable t;
+  std::ifstream in(file);
+  std::string line, cell;
+  std::getline(in, line);
+  for (std::stringstream s(line); std::getline(s, cell, ',');) t.names.push_back(cell);
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    for (std::stringstream s(line); std::getline(s, cell, ',');) r.push_back(std::strtod(cell.c_str(), nullptr));
+    t.rows.push_back(r);
+  }
+  return t;
+}
+// The fluid_volume column of log.csv (free-surface runs): its largest relative change from the first step.
+double volumeDrift(const fs::path& dir) {
+  const ProbeTable log = readProbes(dir / "postProcessing/log.csv");
+  const auto v = log.column("fluid_volume");
+  double drift = 0;
+  for (double x : v) drift = std::max(drift, std::abs(x / v.front() - 1));
+  return v.empty() ? INFINITY : drift;
+}
+} // namespace
+
+// The still tank of cases/hydrostaticTank (depth H = 1, g = 1, rho = 1; walls above the water) to t sqrt(g/H) = 20:
+// the pressure is rho g (H - y) at every fluid particle and the water stays at rest (the case's README).
+// Measured: pressure max 2.7e-7, speed max 2.8e-4 sqrt(g H), top within 1e-4 dx of H, volume drift 2e-6.
+TEST(Regression, HydrostaticTankStaysAtRestWithHydrostaticPressure) {
+  const auto dir = freshCopy("hydrostaticTank");
+  runCase(dir);
+  const auto pressure = deviationTable(dir)["hydrostatic_pressure (all fluid particles)"];
+  std::cout << "hydrostatic tank: pressure deviation RMS " << pressure.rms << ", max " << pressure.max << " rho g H\n";
+  EXPECT_LT(pressure.max, 1e-3); // every fluid particle, the surface layer included
+  EXPECT_LT(test::maxSpeedOf(test::readStepLog(dir / "postProcessing/log.csv")), 1e-3);
+  EXPECT_LT(volumeDrift(dir), 1e-4);
+  const ProbeTable probes = readProbes(dir / "postProcessing/probes.csv");
+  ASSERT_GE(probes.rows.size(), 150u); // a row at the first step at least 0.1 after the last
+  const double dx = 0.025;
+  for (double top : probes.column("top")) EXPECT_NEAR(top, 1.0, 0.1 * dx); // the highest particle's edge stays at H
+  for (double p : probes.column("p_floor")) EXPECT_NEAR(p, 1.0, 1e-3);     // rho g H on the floor
+}
+
+// Negative control: with p = 0 at the surface particles' centres the surface sits dx/2 too low, and every
+// pressure is rho g dx/2 = 0.0125 rho g H short, which the test above would catch.
+TEST(Regression, HydrostaticTankWithTheCentreConditionIsHalfASpacingShort) {
+  test::CaseOverrides o;
+  o["system/controlDict.yaml"]["endTime"] = "endTime: 2";
+  const auto dir = test::caseCopy("hydrostaticTank", "regression/hydrostaticTankCentre", o);
+  ASSERT_TRUE(test::replaceOnce(dir / "system/solver.yaml", "  pressure: 0\n", "  pressure: 0\n  condition: particleCentre\n"));
+  runCase(dir);
+  const auto pressure = deviationTable(dir)["hydrostatic_pressure (all fluid particles)"];
+  std::cout << "hydrostatic tank, centre condition: pressure deviation max " << pressure.max << " rho g H\n";
+  EXPECT_NEAR(pressure.max, 0.0125, 0.001);
+}
+
+// The dam break of cases/damBreak2D at a / dx = 25, to its end T = 3: no guard stop, the front starts at the
+// column's face (Z = 1) and only advances, and the fluid volume drifts by less than 1 % (measured 0.7 %).
+TEST(Regression, DamBreakCoarseRunsToTheImpactWithItsVolume) {
+  const auto dir = freshCopy("damBreak2D");
+  ASSERT_TRUE(test::replaceOnce(dir / "constant/geometry.yaml", "spacing: 0.001143", "spacing: 0.002286"));
+  std::stringstream text;
+  text << std::ifstream(dir / "constant/geometry.yaml").rdbuf();
+  std::string g = text.str();
+  for (auto [from, to] : {std::pair<std::string, std::string>{"-0.003429", "-0.006858"}, {"0.232029", "0.235458"}})
+    for (size_t at; (at = g.find(from)) != std::string::npos;) g.replace(at, from.size(), to);
+  std::ofstream(dir / "constant/geometry.yaml") << g;
+  runCase(dir);
+  const ProbeTable probes = readProbes(dir / "postProcessing/probes.csv");
+  const auto front = probes.column("front");
+  ASSERT_GE(front.size(), 100u);
+  const double a = 0.05715;
+  EXPECT_NEAR(front.front(), a, 1e-12);
+  for (size_t k = 1; k < front.size(); ++k) EXPECT_GE(front[k], front[k - 1] - 1e-12) << "row " << k;
+  EXPECT_GT(front.back(), 3.9 * a); // reached the far wall
+  EXPECT_LT(volumeDrift(dir), 0.01);
+}

@@ -10,13 +10,11 @@
 //    - Isolated: fewer neighbours than the (D+1)(D+2)/2 points a second-order local fit needs (spray).
 //    - Surface: the smallest eigenvalue of the renormalisation matrix
 //          M_i = sum_j V_j grad w_ij (x) r_ij      (r_ij = x_j - x_i; M_i = I with full support)
-//      below `threshold` (Marrone et al. 2010, J. Comput. Phys. 229:3652), unless lambda >= 0.2 and a neighbour j
-//      lies in their scan region along the normal, with T = x_i + h n_i and tau the tangent(s):
-//          |x_j - x_i| >= sqrt(2) h  and  |x_j - T| < h,   or   |x_j - x_i| < sqrt(2) h  and  |n.(x_j - T)| + |tau.(x_j - x_i)| < h
-//      (a cone of half-angle 45 degrees about n, capped by the disc): then the particle borders a void inside the
-//      fluid, not the surface (without the test the
-//      dam break's disordered floor layer was flagged in patches, with p = 0 inside the fluid). On a lattice the top
-//      row has lambda 0.5-0.6 and the rows below 0.95 or more (the still-tank test measures it).
+//      below `threshold` (Marrone et al. 2010, J. Comput. Phys. 229:3652; on a lattice the top row has lambda
+//      0.5-0.6 and the rows below 0.95 or more), or its kernel sum sum_j V_j w_ij (self and walls included) below
+//      `density` times that of a full lattice support (Koshizuka & Oka 1996's number-density test; on a lattice
+//      the top row has 0.79 of it, the row below 0.995). The second test catches small droplets, in which a
+//      particle can have lambda near 1 with a handful of neighbours, and an ill-posed Laplacian row.
 //      Wall particles are part of the support, so a particle next to a wall is not taken for a surface one.
 //    - Near: a particle with a Surface or Isolated particle in its support.
 //    The outward normal of Surface and Isolated particles is n_i = -sum_j V_j grad w_ij / |...|; a Near particle
@@ -32,6 +30,9 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <array>
+#include <cmath>
+
 namespace sph {
 
 SPH_PARAMETERS(kSolverSection,
@@ -42,6 +43,10 @@ SPH_PARAMETERS(kSolverSection,
                            "a particle is on the surface when the smallest eigenvalue of its renormalisation matrix "
                            "sum_j V_j grad w_ij (x) r_ij is below this (1 with full support; Marrone et al. 2010)",
                            ParameterRange().greaterThan(0).lessThan(1))
+                   .number("density", 0.9,
+                           "a particle is also on the surface when its kernel sum sum_j V_j w_ij is below this "
+                           "fraction of a full lattice support's (the top row of a lattice has 0.79, the next 0.995)",
+                           ParameterRange().greaterThan(0).lessThan(1))
                    .choice("condition", "particleEdge", {"particleEdge", "particleCentre"},
                            "where p = pressure holds: particleEdge, dx/2 outside a surface particle along its normal "
                            "(the edge of its volume: p_i + (dx/2) n . grad p_i = pressure, exact for a linear "
@@ -50,12 +55,15 @@ SPH_PARAMETERS(kSolverSection,
 
 template <int D> class FreeSurfaceDetection : public StepModule<D> {
 public:
-  FreeSurfaceDetection(double pressure, double threshold, double offset) : pressure_(pressure), threshold_(threshold), offset_(offset) {}
+  FreeSurfaceDetection(double pressure, double threshold, double density, double offset, double latticeSum)
+      : pressure_(pressure), threshold_(threshold), offset_(offset), densityThreshold_(density * latticeSum) {}
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
     const ParameterValues& p = scene.settings.parameters;
     if (!p.flag("freeSurface.enabled")) return nullptr;
     const double offset = p.choice("freeSurface.condition") == "particleEdge" ? 0.5 * scene.settings.dx : 0.0;
-    return std::make_unique<FreeSurfaceDetection>(p.number("freeSurface.pressure"), p.number("freeSurface.threshold"), offset);
+    const auto& s = scene.settings;
+    return std::make_unique<FreeSurfaceDetection>(p.number("freeSurface.pressure"), p.number("freeSurface.threshold"),
+                                                  p.number("freeSurface.density"), offset, latticeKernelSum(s.kernel, s.hOverDx));
   }
   std::string describe() const override {
     return "freeSurface(lambda < " + formatNumber(threshold_) + ", p = " + formatNumber(pressure_) +
@@ -79,10 +87,13 @@ public:
       if (!fluid[size_t(i)]) continue;
       Eigen::Matrix<double, D, D> M = Eigen::Matrix<double, D, D>::Zero();
       Vec<D> g = Vec<D>::Zero();
+      double kernelSum = V[i] * nl.selfW;
       for (Index q = nl.begin(i); q < nl.end(i); ++q) {
-        const Vec<D> gw = V[nl.neighbour[size_t(q)]] * nl.gradW(q);
+        const double v = V[nl.neighbour[size_t(q)]];
+        const Vec<D> gw = v * nl.gradW(q);
         M += gw * nl.rij.col(q).transpose();
         g += gw;
+        kernelSum += v * nl.w[q];
       }
       const bool isolated = nl.count(i) < fitPoints;
       double lambda = 0;
@@ -91,21 +102,10 @@ public:
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> eig;
         eig.computeDirect(sym, Eigen::EigenvaluesOnly);
         lambda = eig.eigenvalues()[0];
-        if (!(lambda < threshold_)) continue;
+        if (!(lambda < threshold_) && !(kernelSum < densityThreshold_)) continue;
       }
       const double len = g.norm();
       const Vec<D> nrm = len > 0 ? Vec<D>(-g / len) : Vec<D>::Zero();
-      if (!isolated && lambda >= 0.2 && len > 0) { // a neighbour in the scan region makes it a void's edge
-        const double h = nl.h;
-        const Vec<D> T = h * nrm;
-        bool occupied = false;
-        for (Index q = nl.begin(i); q < nl.end(i) && !occupied; ++q) {
-          const Vec<D> r = nl.rij.col(q);
-          const double along = nrm.dot(r), across = (r - along * nrm).norm();
-          occupied = r.squaredNorm() >= 2 * h * h ? (r - T).squaredNorm() < h * h : std::abs(along - h) + across < h;
-        }
-        if (occupied) continue;
-      }
       fs.layer[size_t(i)] = isolated ? SurfaceLayer::Isolated : SurfaceLayer::Surface;
       fs.normal.col(i) = nrm;
     }
@@ -169,7 +169,24 @@ private:
     }
     return dry;
   }
-  double pressure_, threshold_, offset_;
+  // sum_j V_j w_ij over a full lattice support (self included), in units of dx.
+  static double latticeKernelSum(KernelType kernel, double hOverDx) {
+    return withKernel(kernel, [&](auto tag) {
+      const KernelEval<decltype(tag), D> k(hOverDx);
+      const int reach = int(std::ceil(k.radius()));
+      double sum = 0;
+      std::array<int, 3> c{};
+      for (c[0] = -reach; c[0] <= reach; ++c[0])
+        for (c[1] = -reach; c[1] <= reach; ++c[1])
+          for (c[2] = D == 3 ? -reach : 0; c[2] <= (D == 3 ? reach : 0); ++c[2]) {
+            Vec<D> r;
+            for (int d = 0; d < D; ++d) r[d] = c[size_t(d)];
+            sum += k.W(r.norm());
+          }
+      return sum;
+    });
+  }
+  double pressure_, threshold_, offset_, densityThreshold_;
 };
 
 template <int D> class SprayRows : public StepModule<D> {
