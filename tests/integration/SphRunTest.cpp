@@ -391,9 +391,9 @@ TEST(SphRun, FreeSurfaceFlagsTheTopRowAndTheSpray) {
     double x[3];
     poly->GetPoint(i, x);
     const int got = int(layer->GetComponent(i, 0));
-    if (marker->GetComponent(i, 0) != 0) { // a wall: dry above the water (no fluid within dx of its boundary point)
+    if (marker->GetComponent(i, 0) != 0) { // a wall: dry above the water (no fluid within 1.5 dx of its boundary point)
       dryWalls += got == -1;
-      EXPECT_EQ(got == -1, x[1] > 1.0) << "wall at " << x[0] << ", " << x[1];
+      EXPECT_EQ(got == -1, x[1] > 1.0 + dx) << "wall at " << x[0] << ", " << x[1];
       continue;
     }
     const int want = x[1] > 1.05 ? 3 : x[1] > 1 - dx ? 2 : x[1] > 1 - 3 * dx ? 1 : 0;

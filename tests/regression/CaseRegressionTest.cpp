@@ -357,7 +357,7 @@ double volumeDrift(const fs::path& dir) {
 
 // The still tank of cases/hydrostaticTank (depth H = 1, g = 1, rho = 1; walls above the water) to t sqrt(g/H) = 20:
 // the pressure is rho g (H - y) at every fluid particle and the water stays at rest (the case's README).
-// Measured: pressure max 2.7e-7, speed max 2.8e-4 sqrt(g H), top within 1e-4 dx of H, volume drift 2e-6.
+// Measured: pressure max 3.1e-5, speed max 4.0e-4 sqrt(g H), surface flat to 0.02 dx, volume drift 1e-6.
 TEST(Regression, HydrostaticTankStaysAtRestWithHydrostaticPressure) {
   const auto dir = freshCopy("hydrostaticTank");
   runCase(dir);
@@ -387,7 +387,7 @@ TEST(Regression, HydrostaticTankWithTheCentreConditionIsHalfASpacingShort) {
 }
 
 // The dam break of cases/damBreak2D at a / dx = 25, to its end T = 3: no guard stop, the front starts at the
-// column's face (Z = 1) and only advances, and the fluid volume drifts by less than 1 % (measured 0.7 %).
+// column's face (Z = 1) and only advances, and the fluid volume drifts by less than 1 % (measured 0.4 %).
 TEST(Regression, DamBreakCoarseRunsToTheImpactWithItsVolume) {
   const auto dir = freshCopy("damBreak2D");
   ASSERT_TRUE(test::replaceOnce(dir / "constant/geometry.yaml", "spacing: 0.001143", "spacing: 0.002286"));

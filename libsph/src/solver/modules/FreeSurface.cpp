@@ -1,8 +1,9 @@
 // Step modules of a free surface, in scenes that declare one (solver.yaml freeSurface.enabled):
 //
 //  "freeSurface" at 150, on the step's neighbour list:
-//    - Dry walls: a wall particle with no fluid particle within dx of its boundary point (a wall above the water, or
-//      ahead of a surge front; all the layers under a thin film stay wet) is taken out of the neighbour list, so
+//    - Dry walls: a wall particle with no fluid particle within 1.5 dx of its boundary point (a wall above the water,
+//      or ahead of a surge front; all the layers under a thin film stay wet, and so does the floor under a fluid
+//      whose bottom row is lifted by up to a spacing, which at 1 dx left holes in the dam break's floor) is taken out of the neighbour list, so
 //      that the fluid's stencils see air there, not the wall's extrapolated values. With them a still tank with
 //      walls above the water crept up its walls at ~1e-3 sqrt(g H) and blew up at t sqrt(g/H) = 16; giving them
 //      the air's pressure instead left it at 2e-2 sqrt(g H). Its field value is -1.
@@ -145,7 +146,7 @@ public:
   }
 
 private:
-  // Per particle: a wall particle without a fluid particle within dx of its boundary point.
+  // Per particle: a wall particle without a fluid particle within 1.5 dx of its boundary point.
   static std::vector<char> dryWalls(const StepState<D>& st) {
     const auto& sv = st.solver;
     std::vector<char> dry(size_t(st.n), 0);
@@ -160,7 +161,7 @@ private:
     for (Index k = 0; k < nw; ++k) points.setX(nf + k, b.row(sv.walls[size_t(k)]).transpose());
     std::vector<char> rows(size_t(nf + nw), 0);
     std::fill(rows.begin() + nf, rows.end(), 1);
-    const PairPattern pairs = searchPairs<D>(points, st.settings.domain, st.settings.dx, st.settings.backend, &rows);
+    const PairPattern pairs = searchPairs<D>(points, st.settings.domain, 1.5 * st.settings.dx, st.settings.backend, &rows);
 #pragma omp parallel for schedule(static)
     for (Index k = 0; k < nw; ++k) {
       bool wet = false;

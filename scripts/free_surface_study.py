@@ -1,0 +1,244 @@
+#!/usr/bin/env python3
+"""Free-surface figures: the still tank (pressure against depth) and Martin & Moyce's dam break (surge front).
+
+usage: scripts/free_surface_study.py [OUT_DIR] [--end-T T] [--no-run]   (default build/studies/freeSurface; ~8 minutes)
+
+Runs, on 2 threads, one run at a time:
+  - cases/hydrostaticTank as shipped (40 x 40, to t sqrt(g/H) = 20);
+  - cases/damBreak2D at a / dx = 25 and 50 (the shipped case), to T = t sqrt(2 g / a) = --end-T (default: the
+    case's own end, T = 3).
+  - the dam break to T = 20 at both resolutions as shipped and with one setting changed (cfl 0.1, free-slip walls,
+    h/dx 1.3, the particleEdge surface condition, no wall clearance): how far each gets;
+and writes docs/results/hydrostaticTank.{md,png} and docs/results/damBreak2D.{md,png}: the tank's pressure error
+per layer, speed, flatness and volume; the dam break's surge front Z = z / a against T with every Martin & Moyce
+(1952) point with Z < 4, the far-wall pressures, the volume drift and the wall time. A run the health guard stops
+is reported with its time and message, not dropped.
+"""
+import csv
+import glob
+import math
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plotting_env import ensure_matplotlib  # noqa: E402
+from case_runs import BIN, ROOT, copy_case, edit  # noqa: E402
+
+A = 0.05715  # Martin & Moyce's column width (m)
+G = 9.81
+T_SCALE = math.sqrt(2 * G / A)  # T = t * T_SCALE
+REFERENCE = os.path.join(ROOT, "..", "shared", "reference", "martinMoyce1952", "surge_front_a2.25in.csv")
+RESULTS = os.path.join(ROOT, "docs", "results")
+
+
+def run(folder, threads=2):
+    """sphRun on the folder: (exit code, wall seconds, last line of its output)."""
+    start = time.time()
+    out = subprocess.run([BIN, "-case", folder, "-threads", str(threads), "--no-progress"], capture_output=True, text=True)
+    open(os.path.join(folder, "log.txt"), "w").write(out.stdout + out.stderr)
+    last = (out.stderr.strip() or out.stdout.strip()).splitlines()[-1] if (out.stderr.strip() or out.stdout.strip()) else ""
+    return out.returncode, time.time() - start, last
+
+
+def table(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) if r[k] not in ("", "nan") else math.nan for r in rows] for k in rows[0]} if rows else {}
+
+
+def last_vtk(folder):
+    from vtk import vtkXMLPolyDataReader
+    from vtk.util.numpy_support import vtk_to_numpy
+    files = sorted(f for f in glob.glob(os.path.join(folder, "VTK", "*_*.vtp")) if not f.endswith("crash.vtp"))
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(files[-1])
+    r.Update()
+    d = r.GetOutput()
+    pd = d.GetPointData()
+    return vtk_to_numpy(d.GetPoints().GetData()), {pd.GetArrayName(k): vtk_to_numpy(pd.GetArray(k)) for k in range(pd.GetNumberOfArrays())}
+
+
+def tank(out, no_run):
+    import numpy as np
+    import matplotlib.pyplot as plt
+    folder = os.path.join(out, "hydrostaticTank")
+    if not no_run:
+        copy_case("hydrostaticTank", folder)
+        code, wall, last = run(folder)
+        if code != 0:
+            raise SystemExit(f"hydrostaticTank failed: {last}")
+    x, f = last_vtk(folder)
+    fluid = f["marker"] == 0
+    p, layer, u = f["pressure"], f["freeSurface"], f["velocity"]
+    H, dx = 1.0, 0.025
+    err = np.abs(p - (H - x[:, 1]))
+    log = table(os.path.join(folder, "postProcessing", "log.csv"))
+    vol = np.array(log["fluid_volume"])
+    surface = fluid & (layer == 2)
+    rows = [("below the surface layer (layers 0, 1)", fluid & (layer < 2)), ("surface layer (2)", surface), ("all fluid", fluid)]
+    md = ["# Still water in a tank: hydrostatic pressure, rest, a flat surface",
+          "",
+          "`scripts/free_surface_study.py` (cases/hydrostaticTank: depth H = 1, 40 x 40 particles, walls above the water,",
+          "g = 1, rho = 1, to t sqrt(g/H) = 20, freeSurface.condition particleEdge).",
+          "",
+          "| particles | count | max abs(p - rho g (H - y)) / (rho g H) |",
+          "|---|---|---|"]
+    for name, m in rows:
+        md.append(f"| {name} | {int(m.sum())} | {err[m].max():.2e} |")
+    md += ["",
+           f"- Largest speed over the run: {max(log['max_speed']):.2e} sqrt(g H) (target 1e-3).",
+           f"- Surface particles' heights at the end: {x[surface, 1].min():.6f} .. {x[surface, 1].max():.6f}, a spread of "
+           f"{(x[surface, 1].max() - x[surface, 1].min()) / dx:.2e} dx (target 0.1 dx).",
+           f"- Fluid volume (log.csv fluid_volume): drift {abs(vol[-1] / vol[0] - 1):.1e}; fluid particles at the end "
+           f"{int(fluid.sum())} of 1600, all inside the tank: {bool(((x[fluid, 0] > 0) & (x[fluid, 0] < 1) & (x[fluid, 1] > 0)).all())}.",
+           "- With `condition: particleCentre` (p = 0 at the surface particles' centres) every pressure is rho g dx/2 =",
+           "  0.0125 rho g H short: the surface then sits half a spacing too low (the regression test's negative control).",
+           ""]
+    open(os.path.join(RESULTS, "hydrostaticTank.md"), "w").write("\n".join(md))
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
+    depth = H - x[fluid, 1]
+    ax[0].plot(p[fluid], depth, ".", ms=3, label="libsph, every fluid particle")
+    ax[0].plot([0, 1], [0, 1], "k-", lw=1, label="rho g (H - y)")
+    ax[0].invert_yaxis()
+    ax[0].set_xlabel("p / (rho g H)")
+    ax[0].set_ylabel("depth (H - y) / H")
+    ax[0].legend()
+    ax[0].set_title("pressure against depth, t sqrt(g/H) = 20")
+    ax[1].semilogx(np.maximum(err[fluid], 1e-16), depth, ".", ms=3)
+    ax[1].invert_yaxis()
+    ax[1].set_xlabel("|p - rho g (H - y)| / (rho g H)")
+    ax[1].set_title("error (surface particles at the top)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(RESULTS, "hydrostaticTank.png"), dpi=110)
+
+
+def dam_break_case(folder, per_a, end_T):
+    copy_case("damBreak2D", folder)
+    dx = A / per_a
+    geometry = os.path.join(folder, "constant", "geometry.yaml")
+    edit(geometry, r"^spacing:.*$", f"spacing: {dx:.7g}")
+    edit(geometry, r"min: \[-0\.003429, -0\.003429\]", f"min: [{-3 * dx:.7g}, {-3 * dx:.7g}]")
+    edit(geometry, r"max: \[0\.232029, 0\]", f"max: [{4 * A + 3 * dx:.7g}, 0]")
+    edit(geometry, r"min: \[-0\.003429, 0\]", f"min: [{-3 * dx:.7g}, 0]")
+    edit(geometry, r"max: \[0\.232029, 0\.17145\]", f"max: [{4 * A + 3 * dx:.7g}, 0.17145]")
+    if end_T:
+        edit(os.path.join(folder, "system", "controlDict.yaml"), r"^endTime:.*$", f"endTime: {end_T / T_SCALE:.6g}")
+
+
+# The dam break to T = 20 with one setting changed: (name, file, pattern, replacement).
+VARIANTS = [("as shipped", None, None, None),
+            ("cfl 0.1", "system/controlDict.yaml", r"^cfl: 0\.2", "cfl: 0.1"),
+            ("free-slip walls", "constant/geometry.yaml", r"wall: \{type: wall\}", "wall: {type: slipWall}"),
+            ("h/dx 1.3", "system/schemes.yaml", r"^hOverDx: 1\.5", "hOverDx: 1.3"),
+            ("condition particleEdge", "system/solver.yaml", r"condition: particleCentre", "condition: particleEdge"),
+            ("no wall clearance", "system/solver.yaml", r"^wallClearance: 0\.5", "wallClearance: 0")]
+
+
+def stability(out, no_run):
+    """Markdown rows: how far each variant gets towards T = 20 at a / dx = 25 and 50."""
+    rows = ["", "How far the run gets towards T = 20 (the health guard's stop, or the end):", "",
+            "| setting | a / dx = 25 | a / dx = 50 |", "|---|---|---|"]
+    for name, file, pattern, replacement in VARIANTS:
+        cells = []
+        for per_a in (25, 50):
+            folder = os.path.join(out, f"damBreak2D_T20_{per_a}_{name.replace(' ', '_').replace('/', '')}")
+            if not no_run:
+                dam_break_case(folder, per_a, 20.0)
+                if file:
+                    edit(os.path.join(folder, file), pattern, replacement)
+                code, wall, last = run(folder)
+                open(os.path.join(folder, "status.txt"), "w").write(f"{code}\t{wall}\t{last}")
+            code = int(open(os.path.join(folder, "status.txt")).read().split("\t")[0])
+            T = table(os.path.join(folder, "postProcessing", "log.csv"))["time"][-1] * T_SCALE
+            cells.append(f"T = {T:.2f}" + (" (end)" if code == 0 else " (stopped)"))
+        rows.append(f"| {name} | " + " | ".join(cells) + " |")
+    return rows
+
+
+def dam_break(out, no_run, end_T):
+    import numpy as np
+    import matplotlib.pyplot as plt
+    ref = np.loadtxt(REFERENCE, delimiter=",", skiprows=1)
+    runs = []
+    for per_a in (25, 50):
+        folder = os.path.join(out, f"damBreak2D_{per_a}")
+        if no_run:
+            status = open(os.path.join(folder, "status.txt")).read().split("\t")
+            code, wall, last = int(status[0]), float(status[1]), status[2]
+        else:
+            dam_break_case(folder, per_a, end_T)
+            code, wall, last = run(folder)
+            open(os.path.join(folder, "status.txt"), "w").write(f"{code}\t{wall}\t{last}")
+        probes = table(os.path.join(folder, "postProcessing", "probes.csv"))
+        log = table(os.path.join(folder, "postProcessing", "log.csv"))
+        runs.append(dict(per_a=per_a, code=code, wall=wall, last=last, probes=probes, log=log))
+    md = ["# Dam break (Martin & Moyce 1952): surge front, far-wall pressure, volume",
+          "",
+          f"`scripts/free_surface_study.py{' --end-T ' + str(end_T) if end_T else ''}` (cases/damBreak2D: a = 57.15 mm, "
+          "column a x 2a against the left wall of a tank 4a x 3a, water, g = 9.81 m/s^2; 2 threads).",
+          "The front is the farthest fluid particle within 0.1a of the floor plus dx/2; T = t sqrt(2 g / a), Z = z / a.",
+          "",
+          "| a / dx | fluid particles | reached T | steps | wall time (s) | volume drift (max) | outcome |",
+          "|---|---|---|---|---|---|---|"]
+    for r in runs:
+        v = np.array(r["log"]["fluid_volume"])
+        md.append(f"| {r['per_a']} | {2 * r['per_a'] ** 2} | {r['log']['time'][-1] * T_SCALE:.2f} | {len(v)} | {r['wall']:.1f} | "
+                  f"{np.abs(v / v[0] - 1).max() * 100:.2f} % | {'end of run' if r['code'] == 0 else r['last'][:140]} |")
+    md += ["", "Surge front against every Martin & Moyce point with Z < 4:", "",
+           "| T | Z (Martin & Moyce) | " + " | ".join(f"Z, a/dx = {r['per_a']} | deviation" for r in runs) + " |",
+           "|---|---|" + "---|---|" * len(runs)]
+    for T, Z in ref:
+        if Z >= 4:
+            continue
+        cells = []
+        for r in runs:
+            t = np.array(r["probes"]["time"]) * T_SCALE
+            if T <= t[-1]:
+                z = np.interp(T, t, np.array(r["probes"]["front"]) / A)
+                cells += [f"{z:.3f}", f"{100 * (z / Z - 1):+.1f} %"]
+            else:
+                cells += ["(not reached)", ""]
+        md.append(f"| {T:.3f} | {Z:.3f} | " + " | ".join(cells) + " |")
+    md += stability(out, no_run)
+    md.append("")
+    open(os.path.join(RESULTS, "damBreak2D.md"), "w").write("\n".join(md))
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
+    ax[0].plot(ref[:, 0], ref[:, 1], "ko", label="Martin & Moyce 1952")
+    for r in runs:
+        t = np.array(r["probes"]["time"]) * T_SCALE
+        ax[0].plot(t, np.array(r["probes"]["front"]) / A, "-", label=f"libsph, a/dx = {r['per_a']}")
+        for name, style in (("p_wall_0.1a", "-"), ("p_wall_0.4a", "--")):
+            ax[1].plot(t, np.array(r["probes"][name]) / (1000 * G * 2 * A), style, label=f"{name}, a/dx = {r['per_a']}")
+    ax[0].axhline(4, color="grey", lw=0.8)
+    ax[0].set_xlim(0, max(3.5, max(np.array(r["probes"]["time"])[-1] * T_SCALE for r in runs)))
+    ax[0].set_ylim(1, 5)
+    ax[0].set_xlabel("T = t sqrt(2 g / a)")
+    ax[0].set_ylabel("Z = z / a")
+    ax[0].legend()
+    ax[0].set_title("surge front (far wall at Z = 4)")
+    ax[1].set_xlabel("T")
+    ax[1].set_ylabel("p / (rho g 2a)")
+    ax[1].set_title("pressure on the far wall")
+    ax[1].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(RESULTS, "damBreak2D.png"), dpi=110)
+
+
+def main():
+    ensure_matplotlib()  # first: without matplotlib here it re-runs this script under /usr/bin/python3
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    end_T = float(sys.argv[sys.argv.index("--end-T") + 1]) if "--end-T" in sys.argv else None
+    if end_T is not None:
+        args = [a for a in args if a != sys.argv[sys.argv.index("--end-T") + 1]]
+    out = args[0] if args else os.path.join(ROOT, "build", "studies", "freeSurface")
+    os.makedirs(out, exist_ok=True)
+    no_run = "--no-run" in sys.argv
+    tank(out, no_run)
+    dam_break(out, no_run, end_T)
+    print("wrote docs/results/hydrostaticTank.{md,png} and docs/results/damBreak2D.{md,png}")
+
+
+if __name__ == "__main__":
+    main()
