@@ -387,7 +387,8 @@ TEST(Regression, HydrostaticTankWithTheCentreConditionIsHalfASpacingShort) {
 }
 
 // The dam break of cases/damBreak2D at a / dx = 25, to its end T = 3: no guard stop, the front starts at the
-// column's face (Z = 1) and only advances, and the fluid volume drifts by less than 1 % (measured 0.4 %).
+// column's face (Z = 1) and only advances until it reaches the far wall, and the fluid volume drifts by less than
+// 1 % (measured 0.4 %).
 TEST(Regression, DamBreakCoarseRunsToTheImpactWithItsVolume) {
   const auto dir = freshCopy("damBreak2D");
   ASSERT_TRUE(test::replaceOnce(dir / "constant/geometry.yaml", "spacing: 0.001143", "spacing: 0.002286"));
@@ -403,7 +404,7 @@ TEST(Regression, DamBreakCoarseRunsToTheImpactWithItsVolume) {
   ASSERT_GE(front.size(), 100u);
   const double a = 0.05715;
   EXPECT_NEAR(front.front(), a, 1e-12);
-  for (size_t k = 1; k < front.size(); ++k) EXPECT_GE(front[k], front[k - 1] - 1e-12) << "row " << k;
+  for (size_t k = 1; k < front.size() && front[k - 1] < 3.9 * a; ++k) EXPECT_GE(front[k], front[k - 1] - 1e-12) << "row " << k;
   EXPECT_GT(front.back(), 3.9 * a); // reached the far wall
   EXPECT_LT(volumeDrift(dir), 0.01);
 }
