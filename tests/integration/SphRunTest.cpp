@@ -405,3 +405,24 @@ TEST(SphRun, FreeSurfaceFlagsTheTopRowAndTheSpray) {
   EXPECT_EQ(count[1], 80);
   EXPECT_GT(dryWalls, 0);
 }
+
+// Probes that cannot be honoured are refused before the run, each with its file and line: a field the case does
+// not produce, a front without a direction.
+TEST(SphRun, BadProbesAreRefusedWithTheirLine) {
+  const fs::path dir = copyCase(kSource / "cases" / "hydrostaticTank", "badProbes");
+  std::string sample = readText(dir / "system" / "sample.yaml");
+  sample.replace(sample.find("field: pressure}"), 16, "field: nonsense}");
+  sample.replace(sample.find("direction: [0, 1]"), 17, "direction: [0, 0]");
+  writeText(dir / "system" / "sample.yaml", sample);
+  const Result r = runCase(dir, "-endTime 0.01 -threads 1 --no-progress");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_TRUE(contains(r.err, "sample.yaml:12:") && contains(r.err, "sample.probes.fronts[0].direction: the direction must not be zero")) << r.err;
+  const Result r2 = [&] {
+    std::string fixed = readText(dir / "system" / "sample.yaml");
+    fixed.replace(fixed.find("direction: [0, 0]"), 17, "direction: [0, 1]");
+    writeText(dir / "system" / "sample.yaml", fixed);
+    return runCase(dir, "-endTime 0.01 -threads 1 --no-progress");
+  }();
+  EXPECT_EQ(r2.exitCode, 1);
+  EXPECT_TRUE(contains(r2.err, "sample.yaml:10:") && contains(r2.err, "probe 'p_floor': field 'nonsense' is not produced by this case")) << r2.err;
+}

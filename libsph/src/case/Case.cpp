@@ -373,6 +373,14 @@ struct MapView {
     return w;
   }
   MapView sub(const std::string& name) const { return {get(name), file, keyOf(name)}; }
+  // The mappings of list `name`, each with its key name[i] (entries that are not mappings were reported: skipped).
+  std::vector<MapView> entries(const std::string& name) const {
+    std::vector<MapView> out;
+    const YAML::Node list = get(name);
+    for (size_t i = 0; list.IsSequence() && i < list.size(); ++i)
+      if (list[i].IsMap()) out.push_back({list[i], file, keyOf(name) + "[" + std::to_string(i) + "]"});
+    return out;
+  }
   double num(const std::string& name, double def) const {
     double v;
     return yaml::parseDouble(get(name), v) ? v : def;
@@ -813,12 +821,9 @@ void extractProbes(MapView m, ProbeSettings& s, Errors& errors) {
   auto named = [&](const MapView& v, const std::string& name) {
     if (v.has("name") && !names.insert(name).second) errors.emplace_back(v.where("name"), "duplicate probe name '" + name + "'");
   };
-  const YAML::Node points = m.get("points");
-  for (size_t i = 0; points.IsSequence() && i < points.size(); ++i) {
-    const MapView v{points[i], m.file, m.keyOf("points") + "[" + std::to_string(i) + "]"};
-    if (!v.node.IsMap()) continue;
+  for (const MapView& v : m.entries("points")) {
     PointProbe p;
-    p.name = v.str("name", "point" + std::to_string(i));
+    p.name = v.str("name", "point" + std::to_string(s.points.size()));
     p.position = v.nums("position");
     p.field = v.str("field", "pressure");
     p.component = int(v.integer("component", 0));
@@ -826,12 +831,9 @@ void extractProbes(MapView m, ProbeSettings& s, Errors& errors) {
     named(v, p.name);
     s.points.push_back(std::move(p));
   }
-  const YAML::Node fronts = m.get("fronts");
-  for (size_t i = 0; fronts.IsSequence() && i < fronts.size(); ++i) {
-    const MapView v{fronts[i], m.file, m.keyOf("fronts") + "[" + std::to_string(i) + "]"};
-    if (!v.node.IsMap()) continue;
+  for (const MapView& v : m.entries("fronts")) {
     FrontProbe f;
-    f.name = v.str("name", "front" + std::to_string(i));
+    f.name = v.str("name", "front" + std::to_string(s.fronts.size()));
     f.start = v.nums("start");
     f.direction = v.nums("direction");
     f.width = v.num("width", 1.0);
