@@ -1,32 +1,34 @@
 // Step modules of a free surface, in scenes that declare one (solver.yaml freeSurface.enabled):
 //
 //  "freeSurface" at 150, on the step's neighbour list:
-//    - Dry walls: a wall particle with no fluid particle within 1.5 dx of its boundary point (a wall above the water,
-//      or ahead of a surge front; all the layers under a thin film stay wet, and so does the floor under a fluid
-//      whose bottom row is lifted by up to a spacing, which at 1 dx left holes in the dam break's floor) is taken out of the neighbour list, so
-//      that the fluid's stencils see air there, not the wall's extrapolated values. With them a still tank with
-//      walls above the water crept up its walls at ~1e-3 sqrt(g H) and blew up at t sqrt(g/H) = 16; giving them
-//      the air's pressure instead left it at 2e-2 sqrt(g H). Its field value is -1.
+//    - Dry walls: a wall particle with no fluid particle within 1.5 dx of its boundary point (a wall above the
+//      water, or ahead of a surge front) is taken out of the neighbour list, so that the fluid's stencils see air
+//      there, not the wall's values extrapolated into the air. All the layers under a thin film stay wet, and so
+//      does the floor under a fluid whose bottom row lifts by up to a spacing (a 1 dx test leaves holes there). A
+//      still tank whose walls rise above the water creeps up them at ~1e-3 sqrt(g H) and blows up by t sqrt(g/H)
+//      = 16 when its dry walls stay in the stencils, and moves at 2e-2 sqrt(g H) when they carry the air's
+//      pressure instead. Their field value is -1.
 //    - Each fluid particle's layer (SurfaceLayer, StepModule.hpp):
-//    - Isolated: fewer neighbours than the (D+1)(D+2)/2 points a second-order local fit needs (spray).
-//    - Surface: the smallest eigenvalue of the renormalisation matrix
+//      Isolated: fewer neighbours than the (D+1)(D+2)/2 points a second-order local fit needs (spray).
+//      Surface: the smallest eigenvalue of the renormalisation matrix
 //          M_i = sum_j V_j grad w_ij (x) r_ij      (r_ij = x_j - x_i; M_i = I with full support)
-//      below `threshold` (Marrone et al. 2010, J. Comput. Phys. 229:3652; on a lattice the top row has lambda
-//      0.5-0.6 and the rows below 0.95 or more), or its kernel sum sum_j V_j w_ij (self and walls included) below
-//      `density` times that of a full lattice support (Koshizuka & Oka 1996's number-density test; on a lattice
-//      the top row has 0.79 of it, the row below 0.995). The second test catches small droplets, in which a
-//      particle can have lambda near 1 with a handful of neighbours, and an ill-posed Laplacian row.
-//      Wall particles are part of the support, so a particle next to a wall is not taken for a surface one.
-//    - Near: a particle with a Surface or Isolated particle in its support.
-//    The outward normal of Surface and Isolated particles is n_i = -sum_j V_j grad w_ij / |...|; a Near particle
-//    takes the normal of its nearest surface neighbour. The field kFreeSurfaceField holds the layer's number.
-//    The fluid volume for log.csv is sum_i V_i with V_i = 1 / sum_j w_ij (self included, walls too) where the
-//    support is full (Interior) and the particle's own volume V_i^0 elsewhere, where the kernel sum is truncated.
+//        below `threshold` (Marrone et al. 2010, J. Comput. Phys. 229:3652; on a lattice the top row has lambda
+//        0.5-0.6 and the rows below 0.95 or more), or its kernel sum sum_j V_j w_ij (self and walls included)
+//        below `density` times that of a full lattice support (the number-density test of Koshizuka & Oka 1996;
+//        on a lattice the top row has 0.79 of it, the row below 0.995). The second test catches small droplets,
+//        in which a particle can have lambda near 1 with a handful of neighbours and an ill-posed Laplacian row.
+//        Wall particles are part of the support, so a particle next to a wet wall is not taken for a surface one.
+//      Near: a particle with a Surface or Isolated particle in its support.
+//    - The outward normal of Surface and Isolated particles, n_i = -sum_j V_j grad w_ij / |...|; a Near particle
+//      takes the normal of its nearest surface neighbour. The field kFreeSurfaceField holds the layer's number.
+//    - The fluid volume for log.csv: sum_i V_i with V_i = 1 / sum_j w_ij (self included, walls too) where the
+//      support is full (Interior), and the particle's own volume V_i^0 elsewhere, where the kernel sum is truncated.
 //  "spray" at 210, after the stencils: the gradient and viscous-Laplacian rows of Isolated particles are emptied,
 //    so that spray has no pressure gradient and no viscous term and moves ballistically under the body force.
-// The pressure projection gives Surface and Isolated particles the Dirichlet row p = freeSurface.pressure (the PPE
-// then has no null space and no zero-mean constraint), and shifting takes the normal component out of the shift of
-// every non-Interior particle (Lind et al. 2012, J. Comput. Phys. 231:1499).
+// The pressure projection gives Surface and Isolated particles Dirichlet rows (freeSurface.condition: p =
+// freeSurface.pressure half a spacing outside a surface particle along n, or at its centre; the PPE then has no
+// null space and no zero-mean constraint), and shifting takes the normal component out of the shift of every
+// non-Interior particle (Lind et al. 2012, J. Comput. Phys. 231:1499).
 #include "sph/solver/StepModule.hpp"
 
 #include <Eigen/Eigenvalues>
