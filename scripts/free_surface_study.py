@@ -4,7 +4,8 @@
 usage: scripts/free_surface_study.py [OUT_DIR] [--end-T T] [--no-run]   (default build/studies/freeSurface; ~8 minutes)
 
 Runs, on 2 threads, one run at a time:
-  - cases/hydrostaticTank as shipped (40 x 40, to t sqrt(g/H) = 20);
+  - cases/hydrostaticTank as shipped (40 x 40, to t sqrt(g/H) = 20), and sphVerify's Laplacian models on its
+    cloud (the water and its walls, the free surface its top edge) for the hydrostatic 1 - y and for (1 - y)^2;
   - cases/damBreak2D at a / dx = 25 and 50 (the shipped case), to T = t sqrt(2 g / a) = --end-T (default: the
     case's own end, T = 3).
   - the dam break to T = 20 at both resolutions as shipped and with one setting changed (cfl 0.1, free-slip walls,
@@ -31,6 +32,8 @@ G = 9.81
 T_SCALE = math.sqrt(2 * G / A)  # T = t * T_SCALE
 REFERENCE = os.path.join(ROOT, "..", "shared", "reference", "martinMoyce1952", "surge_front_a2.25in.csv")
 RESULTS = os.path.join(ROOT, "docs", "results")
+VERIFY = os.path.join(os.path.dirname(BIN), "sphVerify")
+SURFACE_MODELS = "FULL_INVERSE2,FULL_INVERSE2_ROBUST,PART_INVERSE2,EDGE_CUBIC,NORMAL"
 
 
 def run(folder, threads=2):
@@ -58,6 +61,39 @@ def last_vtk(folder):
     d = r.GetOutput()
     pd = d.GetPointData()
     return vtk_to_numpy(d.GetPoints().GetData()), {pd.GetArrayName(k): vtk_to_numpy(pd.GetArray(k)) for k in range(pd.GetNumberOfArrays())}
+
+
+def surface_operators(out, no_run):
+    """Markdown rows: the Laplacian models' error on the tank's cloud, interior and edge rows."""
+    import random
+    folder = os.path.join(out, "tankOperators")
+    os.makedirs(folder, exist_ok=True)
+    dx = 0.025
+    rows = ["", "sphVerify on the tank's cloud (the water [0, 1]^2 on a lattice or displaced by up to 0.2 dx, seed 1, and",
+            "three regular wall layers on the left, right and floor: 1,978 points, h/dx 1.3; edge: within 0.065 = 2.6 dx",
+            "of the cloud's edge, i.e. the free surface's rows and the walls' outer rows), max abs error of the Laplacian:",
+            "", "| model | field | cloud | interior | edge |", "|---|---|---|---|---|"]
+    for disorder in (0.0, 0.2):
+        cloud = os.path.join(folder, f"tank_eps{disorder}.csv")
+        rng = random.Random(1)
+        with open(cloud, "w") as f:
+            f.write("x,y,volume\n")
+            for i in range(-3, 43):
+                for j in range(-3, 40):
+                    water = 0 <= i < 40 and j >= 0
+                    ex, ey = ((rng.uniform(-1, 1) * disorder * dx, rng.uniform(-1, 1) * disorder * dx) if water else (0, 0))
+                    f.write(f"{(i + 0.5) * dx + ex!r},{(j + 0.5) * dx + ey!r},{dx * dx!r}\n")
+        for name, field in (("hydrostatic", "1 - y"), ("quadratic", "(1 - y)^2")):
+            target = os.path.join(folder, f"{name}_eps{disorder}")
+            if not no_run:
+                subprocess.run([VERIFY, "--points", cloud, "--field", field, "--models", SURFACE_MODELS, "--edge-distance",
+                                "0.065", "--out", target, "--threads", "2", "--no-plots"], check=True, capture_output=True)
+            with open(os.path.join(target, "points_summary.csv")) as f:
+                summary = {(r["model"], r["region"]): float(r["max_abs_err"]) for r in csv.DictReader(f)}
+            for model in SURFACE_MODELS.split(","):
+                rows.append(f"| {model} | {field} | {'lattice' if disorder == 0 else 'eps 0.2'} | "
+                            f"{summary[(model, 'interior')]:.1e} | {summary[(model, 'edge')]:.1e} |")
+    return rows
 
 
 def tank(out, no_run):
@@ -95,7 +131,7 @@ def tank(out, no_run):
            f"{int(fluid.sum())} of 1600, all inside the tank: {bool(((x[fluid, 0] > 0) & (x[fluid, 0] < 1) & (x[fluid, 1] > 0)).all())}.",
            "- With `condition: particleCentre` (p = 0 at the surface particles' centres) every pressure is rho g dx/2 =",
            "  0.0125 rho g H short: the surface then sits half a spacing too low (the regression test's negative control).",
-           ""]
+           ""] + surface_operators(out, no_run) + [""]
     open(os.path.join(RESULTS, "hydrostaticTank.md"), "w").write("\n".join(md))
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
     depth = H - x[fluid, 1]
