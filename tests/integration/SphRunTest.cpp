@@ -426,3 +426,30 @@ TEST(SphRun, BadProbesAreRefusedWithTheirLine) {
   EXPECT_EQ(r2.exitCode, 1);
   EXPECT_TRUE(contains(r2.err, "sample.yaml:10:") && contains(r2.err, "probe 'p_floor': field 'nonsense' is not produced by this case")) << r2.err;
 }
+
+// The free surface in 3D: a still tank of 12^3 particles (tests/data/cases/freeSurfaceTank3D) to t sqrt(g/H) = 1.
+// The top layer (144) is on the surface, the two below (288) near it; the pressure stays hydrostatic (measured max
+// deviation 6.5e-4 rho g H at dx = H/12).
+TEST(SphRun, FreeSurfaceTank3DIsHydrostatic) {
+  const fs::path dir = copyCase(dataCase("freeSurfaceTank3D"), "freeSurfaceTank3D");
+  const Result r = runCase(dir, "-threads 1 --no-progress");
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  const auto poly = readVtp(dir / "VTK" / "freeSurfaceTank3D_000001.vtp");
+  vtkDataArray* layer = poly->GetPointData()->GetArray("freeSurface");
+  vtkDataArray* marker = poly->GetPointData()->GetArray("marker");
+  ASSERT_NE(layer, nullptr);
+  std::map<int, int> count;
+  for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i)
+    if (marker->GetComponent(i, 0) == 0) ++count[int(layer->GetComponent(i, 0))];
+  EXPECT_EQ(count[2], 144);
+  EXPECT_EQ(count[1], 288);
+  EXPECT_EQ(count[0], 1296);
+  const std::string deviation = readText(dir / "postProcessing" / "deviation.md");
+  const auto at = deviation.find("| hydrostatic_pressure (all fluid particles) |");
+  ASSERT_NE(at, std::string::npos) << deviation;
+  std::stringstream row(deviation.substr(at));
+  std::string cell;
+  std::vector<std::string> cells;
+  while (std::getline(row, cell, '|') && cells.size() < 5) cells.push_back(cell);
+  EXPECT_LT(std::stod(cells[4]), 2e-3) << deviation; // max / (rho g H)
+}

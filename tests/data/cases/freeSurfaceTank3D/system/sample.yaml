@@ -1,0 +1,2 @@
+analytic:
+  - {name: hydrostatic_pressure, field: pressure, expression: "1 - y"}
