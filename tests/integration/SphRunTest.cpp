@@ -209,7 +209,7 @@ TEST(SphRun, WrongAbiPluginIsRefusedOnce) {
 // Every malformed case of the corpus (tests/data/cases, all but the valid ones) is refused by sphRun with exit
 // code 1 and only `<case>/...: ` lines (one line per error), never an internal error or a crash.
 TEST(SphRun, EveryMalformedCorpusCaseExitsOneWithLocatedLines) {
-  const std::set<std::string> valid{"base", "csvImport", "isphSettings"};
+  const std::set<std::string> valid{"base", "csvImport", "isphSettings", "freeSurfaceTank3D"};
   const std::string testPlugins = (kBin / "test-plugins").string();
   int malformed = 0;
   for (const auto& entry : fs::directory_iterator(kSource / "tests" / "data" / "cases")) {
