@@ -1,15 +1,15 @@
 #!/usr/bin/env python3
 """Free-surface figures: the still tank (pressure against depth) and Martin & Moyce's dam break (surge front).
 
-usage: scripts/free_surface_study.py [OUT_DIR] [--end-T T] [--no-run]   (default build/studies/freeSurface; ~8 minutes)
+usage: scripts/free_surface_study.py [OUT_DIR] [--end-T T] [--no-run]   (default build/studies/freeSurface; ~15 minutes)
 
 Runs, on 2 threads, one run at a time:
   - cases/hydrostaticTank as shipped (40 x 40, to t sqrt(g/H) = 20), and sphVerify's Laplacian models on its
     cloud (the water and its walls, the free surface its top edge) for the hydrostatic 1 - y and for (1 - y)^2;
   - cases/damBreak2D at a / dx = 25 and 50 (the shipped case), to T = t sqrt(2 g / a) = --end-T (default: the
-    case's own end, T = 3).
+    case's own end, T = 5).
   - the dam break to T = 20 at both resolutions as shipped and with one setting changed (cfl 0.1, free-slip walls,
-    h/dx 1.3, the particleEdge surface condition, no wall clearance): how far each gets;
+    h/dx 1.3, the particleEdge surface condition, no wall clearance, no repulsion): how far each gets;
 and writes docs/results/hydrostaticTank.{md,png} and docs/results/damBreak2D.{md,png}: the tank's pressure error
 per layer, speed, flatness and volume; the dam break's surge front Z = z / a against T with every Martin & Moyce
 (1952) point with Z < 4, the far-wall pressures, the volume drift and the wall time. A run the health guard stops
@@ -169,7 +169,8 @@ VARIANTS = [("as shipped", None, None, None),
             ("free-slip walls", "constant/geometry.yaml", r"wall: \{type: wall\}", "wall: {type: slipWall}"),
             ("h/dx 1.3", "system/schemes.yaml", r"^hOverDx: 1\.5", "hOverDx: 1.3"),
             ("condition particleEdge", "system/solver.yaml", r"condition: particleCentre", "condition: particleEdge"),
-            ("no wall clearance", "system/solver.yaml", r"^wallClearance: 0\.5", "wallClearance: 0")]
+            ("no wall clearance", "system/solver.yaml", r"^wallClearance: 0\.5", "wallClearance: 0"),
+            ("no repulsion", "system/solver.yaml", r"repulsion: 4", "repulsion: 0")]
 
 
 def stability(out, no_run):

@@ -386,10 +386,10 @@ TEST(Regression, HydrostaticTankWithTheCentreConditionIsHalfASpacingShort) {
   EXPECT_NEAR(pressure.max, 0.0125, 0.001);
 }
 
-// The dam break of cases/damBreak2D at a / dx = 25, to its end T = 3: no guard stop, the front starts at the
-// column's face (Z = 1) and only advances until it reaches the far wall, and the fluid volume drifts by less than
-// 1 % (measured 0.4 %).
-TEST(Regression, DamBreakCoarseRunsToTheImpactWithItsVolume) {
+// The dam break of cases/damBreak2D at a / dx = 25, to its end T = 5, through the impact on the far wall: no guard
+// stop (without freeSurface.repulsion it stops at T = 4.1), the front starts at the column's face (Z = 1) and only
+// advances until it reaches the far wall, and the fluid volume drifts by less than 2 % (measured 1.4 %).
+TEST(Regression, DamBreakCoarseRunsThroughTheImpactWithItsVolume) {
   const auto dir = freshCopy("damBreak2D");
   ASSERT_TRUE(test::replaceOnce(dir / "constant/geometry.yaml", "spacing: 0.001143", "spacing: 0.002286"));
   std::stringstream text;
@@ -406,5 +406,5 @@ TEST(Regression, DamBreakCoarseRunsToTheImpactWithItsVolume) {
   EXPECT_NEAR(front.front(), a, 1e-12);
   for (size_t k = 1; k < front.size() && front[k - 1] < 3.9 * a; ++k) EXPECT_GE(front[k], front[k - 1] - 1e-12) << "row " << k;
   EXPECT_GT(front.back(), 3.9 * a); // reached the far wall
-  EXPECT_LT(volumeDrift(dir), 0.01);
+  EXPECT_LT(volumeDrift(dir), 0.02);
 }

@@ -64,6 +64,8 @@ template <int D> struct FreeSurfaceLayers {
   std::vector<SurfaceLayer> layer;                 // per particle (walls: Interior)
   Eigen::Matrix<double, D, Eigen::Dynamic> normal; // outward unit normal of Near, Surface and Isolated particles
   double pressure = 0;                             // the surface's pressure
+  Eigen::Matrix<double, D, Eigen::Dynamic> kernelGradient; // sum_j V_j grad w_ij per fluid particle (0 with full support)
+  double repulsion = 0; // c of the surface layers' repulsion, grad p_i += c max(p_i - p_s, 0) kernelGradient_i
   double offset = 0; // where it holds: at offset along n from a surface particle's centre (the PPE's surface rows)
   bool empty() const { return layer.empty(); }
   bool dirichlet(Index i) const { return !layer.empty() && layer[size_t(i)] >= SurfaceLayer::Surface; }

@@ -28,7 +28,12 @@
 // The pressure projection gives Surface and Isolated particles Dirichlet rows (freeSurface.condition: p =
 // freeSurface.pressure half a spacing outside a surface particle along n, or at its centre; the PPE then has no
 // null space and no zero-mean constraint), and shifting takes the normal component out of the shift of every
-// non-Interior particle (Lind et al. 2012, J. Comput. Phys. 231:1499).
+// non-Interior particle (Lind et al. 2012, J. Comput. Phys. 231:1499). With freeSurface.repulsion c > 0 the
+// projection of surface and near particles uses grad p_i + c max(p_i - p_s, 0) sum_j V_j grad w_ij: the second term
+// is the part of the symmetric SPH gradient sum_j V_j (p_i + p_j) grad w_ij that the corrected difference form
+// drops, a pair repulsion where the support is one-sided. It keeps the particles of a thin sheet or of a closing
+// air gap apart (the dam break at a / dx = 50 ran to T = 6.7 with c = 4 instead of 3.5), at the price of an
+// O(p |sum V grad w|) error where the pressure at the surface is not p_s.
 #include "sph/solver/StepModule.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -54,23 +59,31 @@ SPH_PARAMETERS(kSolverSection,
                            "where p = pressure holds: particleEdge, dx/2 outside a surface particle along its normal "
                            "(the edge of its volume: p_i + (dx/2) n . grad p_i = pressure, exact for a linear "
                            "pressure), or particleCentre, p_i = pressure (the surface dx/2 too low: an error of rho g "
-                           "dx/2 in the hydrostatic pressure)"));
+                           "dx/2 in the hydrostatic pressure)")
+                   .number("repulsion", 0.0,
+                           "c of a repulsion between the particles of the surface layers (surface and near): the "
+                           "projection's grad p_i gains c max(p_i - pressure, 0) sum_j V_j grad w_ij, which vanishes "
+                           "with full support and pushes a compressed particle of a thin sheet or a closing gap away "
+                           "from its neighbours (0: none; not consistent: a still surface moves with it)",
+                           ParameterRange().atLeast(0)));
 
 template <int D> class FreeSurfaceDetection : public StepModule<D> {
 public:
-  FreeSurfaceDetection(double pressure, double threshold, double density, double offset, double latticeSum)
-      : pressure_(pressure), threshold_(threshold), offset_(offset), densityThreshold_(density * latticeSum) {}
+  FreeSurfaceDetection(double pressure, double threshold, double density, double offset, double latticeSum, double repulsion)
+      : pressure_(pressure), threshold_(threshold), offset_(offset), densityThreshold_(density * latticeSum), repulsion_(repulsion) {}
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
     const ParameterValues& p = scene.settings.parameters;
     if (!p.flag("freeSurface.enabled")) return nullptr;
     const double offset = p.choice("freeSurface.condition") == "particleEdge" ? 0.5 * scene.settings.dx : 0.0;
     const auto& s = scene.settings;
     return std::make_unique<FreeSurfaceDetection>(p.number("freeSurface.pressure"), p.number("freeSurface.threshold"),
-                                                  p.number("freeSurface.density"), offset, latticeKernelSum(s.kernel, s.hOverDx));
+                                                  p.number("freeSurface.density"), offset, latticeKernelSum(s.kernel, s.hOverDx),
+                                                  p.number("freeSurface.repulsion"));
   }
   std::string describe() const override {
     return "freeSurface(lambda < " + formatNumber(threshold_) + ", p = " + formatNumber(pressure_) +
-           (offset_ > 0 ? " at the particles' edge" : " at the particles' centres") + ")";
+           (offset_ > 0 ? " at the particles' edge" : " at the particles' centres") +
+           (repulsion_ > 0 ? ", repulsion " + formatNumber(repulsion_) : std::string()) + ")";
   }
   void run(StepState<D>& st) override {
     const auto& nl = st.neighbours;
@@ -82,6 +95,8 @@ public:
     fs.offset = offset_;
     fs.layer.assign(size_t(n), SurfaceLayer::Interior);
     fs.normal = Eigen::Matrix<double, D, Eigen::Dynamic>::Zero(D, n);
+    fs.kernelGradient = Eigen::Matrix<double, D, Eigen::Dynamic>::Zero(D, n);
+    fs.repulsion = repulsion_;
     const Index fitPoints = (D + 1) * (D + 2) / 2;
     const std::vector<char> dry = dryWalls(st);
     if (!st.solver.walls.empty()) st.neighbours.dropNeighbours(dry);
@@ -98,6 +113,7 @@ public:
         g += gw;
         kernelSum += v * nl.w[q];
       }
+      fs.kernelGradient.col(i) = g;
       const bool isolated = nl.count(i) < fitPoints;
       double lambda = 0;
       if (!isolated) {
@@ -189,7 +205,7 @@ private:
       return sum;
     });
   }
-  double pressure_, threshold_, offset_, densityThreshold_;
+  double pressure_, threshold_, offset_, densityThreshold_, repulsion_;
 };
 
 template <int D> class SprayRows : public StepModule<D> {

@@ -381,11 +381,18 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
 
   // 6. projection and move (grad p is kept for the shifting's Taylor correction: p does not change in between)
   std::array<Eigen::VectorXd, D> gp;
+  const auto& fs = st.surface;
+  const bool repel = !fs.empty() && fs.repulsion > 0; // the surface layers' repulsion (FreeSurface.cpp)
   for (int d = 0; d < D; ++d) {
     const Eigen::VectorXd& g = gp[size_t(d)] = grad.apply(d, p);
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i)
-      if (fluid[size_t(i)]) us(i, d) -= dt / rho * g[i];
+    for (Index i = 0; i < n; ++i) {
+      if (!fluid[size_t(i)]) continue;
+      double gi = g[i];
+      if (repel && (fs.layer[size_t(i)] == SurfaceLayer::Near || fs.layer[size_t(i)] == SurfaceLayer::Surface))
+        gi += fs.repulsion * std::max(p[i] - fs.pressure, 0.0) * fs.kernelGradient(d, i);
+      us(i, d) -= dt / rho * gi;
+    }
   }
   // u still holds u^n here (no copy needed): move with us = u^n+1, or with the divergence-free w for theta < 1
   if (theta == 1.0) {
