@@ -408,3 +408,17 @@ TEST(Regression, DamBreakCoarseRunsThroughTheImpactWithItsVolume) {
   EXPECT_GT(front.back(), 3.9 * a); // reached the far wall
   EXPECT_LT(volumeDrift(dir), 0.02);
 }
+
+// freeSurface.pressure is the surface's pressure: with p_s = 0.5 rho g H the tank's pressure is p_s + rho g (H - y).
+TEST(Regression, HydrostaticTankCarriesTheSurfacePressure) {
+  test::CaseOverrides o;
+  o["system/controlDict.yaml"]["endTime"] = "endTime: 2";
+  const auto dir = test::caseCopy("hydrostaticTank", "regression/hydrostaticTankSurfacePressure", o);
+  ASSERT_TRUE(test::replaceOnce(dir / "system/solver.yaml", "  pressure: 0\n", "  pressure: 0.5\n"));
+  ASSERT_TRUE(test::replaceOnce(dir / "system/sample.yaml", "    expression: \"1 - y\"", "    expression: \"1.5 - y\""));
+  ASSERT_TRUE(test::replaceOnce(dir / "constant/physics.yaml", "{expression: \"1 - y\"}", "{expression: \"1.5 - y\"}"));
+  runCase(dir);
+  const auto pressure = deviationTable(dir)["hydrostatic_pressure (all fluid particles)"];
+  std::cout << "hydrostatic tank, p_s = 0.5: pressure deviation max " << pressure.max << " rho g H\n";
+  EXPECT_LT(pressure.max, 1e-3);
+}

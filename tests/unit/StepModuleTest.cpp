@@ -67,41 +67,69 @@ TEST(StepModule, BodyForceAddsToThePredictedVelocityOfFluidRows) {
   EXPECT_EQ(cloud.vector("velocity").row(0), Eigen::RowVector2d(0.5, 0.5)); // u itself is not changed
 }
 
-TEST(StepModule, DomainPutsAParticleBackThroughTheCurvedWallItCrossed) {
-  // a container circle of radius 1 about the origin: a wall particle at r = 1.05 (boundary point (1, 0)) and a
-  // fluid particle that has crossed to r = 1.02, moving outwards; a second fluid particle well inside
+namespace {
+// The domain module on a container circle of radius 1 about the origin (a wall particle at r = 1.05, boundary point
+// (1, 0)) with wallClearance c (in dx = 0.1): fluid particles at the given positions and velocities.
+struct CurvedWallScene {
   IsphSettings<2> s;
-  s.dx = 0.1;
-  s.domain.lo = Vec<2>(-2, -2);
-  s.domain.hi = Vec<2>(2, 2);
-  StepScene<2> scene{s, true, {}, "ilu0", false};
-  std::unique_ptr<StepModule<2>> module;
-  for (const auto& e : stepModules<2>())
-    if (e.name == "domain") module = e.make(scene);
-  ASSERT_TRUE(module);
-  ParticleCloud<2> cloud(3);
-  cloud.setX(0, Vec<2>(1.05, 0.0));
-  cloud.setX(1, Vec<2>(1.02, 0.01));
-  cloud.setX(2, Vec<2>(0.95, 0.0));
-  cloud.volume.setConstant(0.01);
-  auto& b = cloud.vector("boundaryPoint");
-  b.row(0) = Eigen::RowVector2d(1.0, 0.0);
-  auto& u = cloud.vector("velocity");
-  u.row(1) = Eigen::RowVector2d(2.0, 0.5);
-  u.row(2) = Eigen::RowVector2d(1.0, 0.0);
+  ParticleCloud<2> cloud{3};
   SolverState<2> solver;
-  solver.fluid = {0, 1, 1};
-  solver.walls = {0};
   Boundaries<2> boundaries;
   StepInfo info;
-  StepState<2> st{s, solver, boundaries, cloud, info};
-  st.n = 3;
-  st.h = 0.12;
-  st.neighbours = buildNeighbourList<2>(cloud, s.domain, {s.kernel, st.h, s.backend, &solver.fluid, 0});
-  module->run(st);
-  EXPECT_EQ(info.wallReflections, 1);
-  EXPECT_NEAR((cloud.x(1) - Vec<2>(0.98, 0.01)).norm(), 0, 1e-14); // reflected through the tangent x = 1
-  EXPECT_NEAR(u(1, 0), 0.0, 1e-14);                                  // its normal velocity is the wall's (0)
-  EXPECT_NEAR(u(1, 1), 0.5, 1e-14);                                  // the tangential one is kept
-  EXPECT_EQ(cloud.x(2), Vec<2>(0.95, 0.0));                          // inside: untouched
+  CurvedWallScene(double clearance, Vec<2> x1, Vec<2> x2, Eigen::RowVector2d u1, Eigen::RowVector2d u2) {
+    s.dx = 0.1;
+    s.domain.lo = Vec<2>(-2, -2);
+    s.domain.hi = Vec<2>(2, 2);
+    s.parameters.set("wallClearance", clearance);
+    cloud.setX(0, Vec<2>(1.05, 0.0));
+    cloud.setX(1, x1);
+    cloud.setX(2, x2);
+    cloud.volume.setConstant(0.01);
+    cloud.vector("boundaryPoint").row(0) = Eigen::RowVector2d(1.0, 0.0);
+    auto& u = cloud.vector("velocity");
+    u.row(1) = u1;
+    u.row(2) = u2;
+    solver.fluid = {0, 1, 1};
+    solver.walls = {0};
+  }
+  void run() {
+    StepScene<2> scene{s, true, {}, "ilu0", false};
+    std::unique_ptr<StepModule<2>> module;
+    for (const auto& e : stepModules<2>())
+      if (e.name == "domain") module = e.make(scene);
+    ASSERT_TRUE(module);
+    StepState<2> st{s, solver, boundaries, cloud, info};
+    st.n = 3;
+    st.h = 0.12;
+    st.neighbours = buildNeighbourList<2>(cloud, s.domain, {s.kernel, st.h, s.backend, &solver.fluid, 0});
+    module->run(st);
+  }
+};
+} // namespace
+
+TEST(StepModule, DomainPutsAParticleBackThroughTheCurvedWallItCrossed) {
+  // a fluid particle that has crossed to r = 1.02, moving outwards; a second fluid particle well inside
+  CurvedWallScene w(0.0, Vec<2>(1.02, 0.01), Vec<2>(0.95, 0.0), {2.0, 0.5}, {1.0, 0.0});
+  w.run();
+  const auto& u = w.cloud.vector("velocity");
+  EXPECT_EQ(w.info.wallReflections, 1);
+  EXPECT_NEAR((w.cloud.x(1) - Vec<2>(0.98, 0.01)).norm(), 0, 1e-14); // reflected through the tangent x = 1
+  EXPECT_NEAR(u(1, 0), 0.0, 1e-14);                                    // its normal velocity is the wall's (0)
+  EXPECT_NEAR(u(1, 1), 0.5, 1e-14);                                    // the tangential one is kept
+  EXPECT_EQ(w.cloud.x(2), Vec<2>(0.95, 0.0));                          // inside: untouched
+}
+
+// wallClearance 0.5 (dx = 0.1): a particle 0.03 from the wall (x = 0.97) is put back to 0.07 from it, through the
+// plane 0.05 from the wall; one 0.06 from it is not touched. Box faces keep the same clearance.
+TEST(StepModule, WallClearanceKeepsFluidHalfASpacingOffTheWall) {
+  CurvedWallScene w(0.5, Vec<2>(0.97, 0.01), Vec<2>(0.94, 0.0), {2.0, 0.5}, {1.0, 0.0});
+  w.run();
+  EXPECT_EQ(w.info.wallReflections, 1);
+  EXPECT_NEAR((w.cloud.x(1) - Vec<2>(0.93, 0.01)).norm(), 0, 1e-14);
+  EXPECT_NEAR(w.cloud.vector("velocity")(1, 0), 0.0, 1e-14);
+  EXPECT_EQ(w.cloud.x(2), Vec<2>(0.94, 0.0));
+  CurvedWallScene box(0.5, Vec<2>(-1.98, 0.5), Vec<2>(0.0, 0.0), {-1.0, 0.0}, {0.0, 0.0}); // 0.02 from the face x = -2
+  box.run();
+  EXPECT_NEAR(box.cloud.x(1)[0], -1.92, 1e-14); // reflected through x = -1.95
+  EXPECT_EQ(box.cloud.vector("velocity")(1, 0), 0.0);
 }
