@@ -32,7 +32,7 @@
 // projection of surface and near particles uses grad p_i + c max(p_i - p_s, 0) sum_j V_j grad w_ij: the second term
 // is the part of the symmetric SPH gradient sum_j V_j (p_i + p_j) grad w_ij that the corrected difference form
 // drops, a pair repulsion where the support is one-sided. It keeps the particles of a thin sheet or of a closing
-// air gap apart (the dam break at a / dx = 50 ran to T = 6.7 with c = 4 instead of 3.5), at the price of an
+// air gap apart (how much longer the dam break holds with it: docs/results/damBreak2D.md), at the price of an
 // O(p |sum V grad w|) error where the pressure at the surface is not p_s.
 #include "sph/solver/StepModule.hpp"
 
