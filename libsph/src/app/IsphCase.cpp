@@ -215,6 +215,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   VtkSeriesWriter<D> vtk(c.path("VTK"), caseName);
   std::vector<std::string> fields = c.control.writeFields;
   const bool freeSurface = solver.runs("freeSurface");
+  Probes<D> probes(c, s.hOverDx * s.dx);
   if (fields.empty()) {
     fields = {"velocity", "pressure"};
     if (s.parameters.flag("shifting.enabled")) fields.push_back("shift");
@@ -236,12 +237,11 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     }
     for (const auto& cmp : c.sample.analytic) // checked now, not after the run
       if (auto problem = comparisonFieldProblem<D>(cmp, cloud)) bad.push_back(std::move(*problem));
-    for (auto& problem : Probes<D>(c, s.hOverDx * s.dx).fieldProblems(cloud)) bad.push_back(std::move(problem));
+    for (auto& problem : probes.fieldProblems(cloud)) bad.push_back(std::move(problem));
     if (!bad.empty()) throw UserErrors(std::move(bad));
   }
   LineSampler<D> sampler(c, s.hOverDx * s.dx);
   fs::create_directories(c.path("postProcessing"));
-  Probes<D> probes(c, s.hOverDx * s.dx);
   probes.open(resumed ? std::optional<double>(tResume) : std::nullopt);
   if (!resumed) probes.sample(t0, cloud, isFluid);
   const std::string logPath = c.path("postProcessing/log.csv");

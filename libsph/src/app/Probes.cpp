@@ -10,7 +10,13 @@
 
 namespace sph {
 
-template <int D> Probes<D>::Probes(const Case& c, double h) : case_(c), settings_(c.sample.probes), h_(h), dx_(c.spacing()) {}
+template <int D> Probes<D>::Probes(const Case& c, double h) : case_(c), settings_(c.sample.probes), h_(h), dx_(c.spacing()) {
+  for (const auto& p : settings_.points) {
+    Vec<D> x;
+    for (int k = 0; k < D; ++k) x[k] = p.position[size_t(k)];
+    points_.push_back(x);
+  }
+}
 
 template <int D> std::vector<UserError> Probes<D>::fieldProblems(const ParticleCloud<D>& cloud) const {
   std::vector<UserError> bad;
@@ -66,15 +72,9 @@ template <int D> void Probes<D>::sample(double t, const ParticleCloud<D>& cloud,
   if (empty() || t < next_ - 1e-9 * std::max(settings_.interval, 1e-300)) return;
   next_ = t + settings_.interval;
   out_ << t;
-  if (!settings_.points.empty()) {
-    std::vector<Vec<D>> pts;
-    for (const auto& p : settings_.points) {
-      Vec<D> x;
-      for (int k = 0; k < D; ++k) x[k] = p.position[size_t(k)];
-      pts.push_back(x);
-    }
+  if (!points_.empty()) {
     const std::vector<char> all(size_t(cloud.size()), 1);
-    const auto pi = buildPointInterpolation<D>(cloud, domainBox<D>(case_), all, pts, case_.schemes.kernel, h_,
+    const auto pi = buildPointInterpolation<D>(cloud, domainBox<D>(case_), all, points_, case_.schemes.kernel, h_,
                                                case_.sample.interpolationOrder);
     for (size_t k = 0; k < settings_.points.size(); ++k) {
       const auto& p = settings_.points[k];

@@ -29,6 +29,7 @@ public:
 private:
   const Case& case_;
   ProbeSettings settings_;
+  std::vector<Vec<D>> points_; // the point probes' positions
   double h_, dx_, next_ = -1e300;
   std::ofstream out_;
 };

@@ -100,19 +100,22 @@ public:
     const Index fitPoints = (D + 1) * (D + 2) / 2;
     const std::vector<char> dry = dryWalls(st);
     if (!st.solver.walls.empty()) st.neighbours.dropNeighbours(dry);
+    std::vector<double> numberDensity(size_t(n), 0.0); // sum_j w_ij, self included (the volume below)
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       if (!fluid[size_t(i)]) continue;
       Eigen::Matrix<double, D, D> M = Eigen::Matrix<double, D, D>::Zero();
       Vec<D> g = Vec<D>::Zero();
-      double kernelSum = V[i] * nl.selfW;
+      double kernelSum = V[i] * nl.selfW, density = nl.selfW;
       for (Index q = nl.begin(i); q < nl.end(i); ++q) {
         const double v = V[nl.neighbour[size_t(q)]];
         const Vec<D> gw = v * nl.gradW(q);
         M += gw * nl.rij.col(q).transpose();
         g += gw;
         kernelSum += v * nl.w[q];
+        density += nl.w[q];
       }
+      numberDensity[size_t(i)] = density;
       fs.kernelGradient.col(i) = g;
       const bool isolated = nl.count(i) < fitPoints;
       double lambda = 0;
@@ -152,13 +155,7 @@ public:
       flag[i] = dry[size_t(i)] ? -1.0 : double(static_cast<unsigned char>(fs.layer[size_t(i)]));
       if (!fluid[size_t(i)]) continue;
       truncated[size_t(st.solver.order[size_t(i)])] = fs.dirichlet(i);
-      if (fs.layer[size_t(i)] != SurfaceLayer::Interior) {
-        volume += V[i];
-        continue;
-      }
-      double sum = nl.selfW;
-      for (Index q = nl.begin(i); q < nl.end(i); ++q) sum += nl.w[q];
-      volume += 1.0 / sum;
+      volume += fs.layer[size_t(i)] == SurfaceLayer::Interior ? 1.0 / numberDensity[size_t(i)] : V[i];
     }
     st.info.fluidVolume = volume;
   }

@@ -56,12 +56,11 @@ struct PpeSystem {
 template <int D> struct SurfaceRows {
   const FreeSurfaceLayers<D>& layers;
   const Stencil& gradient;
-  double offset = 0;
-  bool extrapolates(Index i) const { return offset > 0 && layers.layer[size_t(i)] == SurfaceLayer::Surface && dominant[size_t(i)]; }
-  std::vector<char> dominant; // per particle: its extrapolated row is diagonally dominant (else it takes p_i = p_s)
-  SurfaceRows(const FreeSurfaceLayers<D>& l, const Stencil& g, double o) : layers(l), gradient(g), offset(o) {
-    dominant.assign(l.layer.size(), 0);
-    if (offset <= 0) return;
+  // Per particle: the diagonal 1 - sum_j offset n . a_ij of its extrapolated row where that row is diagonally
+  // dominant, else 0 (then p_i = p_s; a dominant row's diagonal is positive).
+  std::vector<double> diagonal;
+  SurfaceRows(const FreeSurfaceLayers<D>& l, const Stencil& g) : layers(l), gradient(g), diagonal(l.layer.size(), 0.0) {
+    if (l.offset <= 0) return;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < Index(l.layer.size()); ++i) {
       if (l.layer[size_t(i)] != SurfaceLayer::Surface) continue;
@@ -71,14 +70,15 @@ template <int D> struct SurfaceRows {
         d -= c;
         off += std::abs(c);
       }
-      dominant[size_t(i)] = d >= off;
+      if (d >= off) diagonal[size_t(i)] = d;
     }
   }
+  bool extrapolates(Index i) const { return !diagonal.empty() && diagonal[size_t(i)] > 0; } // (empty: no free surface)
   // offset n . a_ij of pair p of row i
   double coefficient(Index i, Index p) const {
     double v = 0;
     for (int k = 0; k < D; ++k) v += layers.normal(k, i) * gradient.weight(k, p);
-    return offset * v;
+    return layers.offset * v;
   }
 };
 
@@ -129,10 +129,7 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
       diag[i] = d;
       stencilRow(lap, i, q, [&](Index p) { return -lap.weight(0, p); }, d);
     } else if (surface.extrapolates(i)) { // p_i + offset sum_j (n . a_ij) (p_j - p_i) (unscaled here)
-      auto c = [&](Index p) { return surface.coefficient(i, p); };
-      double d = 1;
-      for (Index p = grad.begin(i); p < grad.end(i); ++p) d -= c(p);
-      stencilRow(grad, i, q, c, d);
+      stencilRow(grad, i, q, [&](Index p) { return surface.coefficient(i, p); }, surface.diagonal[size_t(i)]);
     } else if (fluid[size_t(i)]) { // Dirichlet row p_i (unscaled here): surface, spray
       inner[size_t(q)] = int(i);
       value[size_t(q)] = 1.0;
@@ -303,7 +300,7 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
                                       const Vec<D> f = s_.bodyForce - im.wallAcceleration[k];
                                       return rho * f.dot(X.x(walls[k]) - mirror[k]);
                                     },
-                                    X.volume, SurfaceRows<D>{st.surface, grad, st.surface.offset});
+                                    X.volume, SurfaceRows<D>(st.surface, grad));
   const Eigen::VectorXd& b = sys.b;
   const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.constraint};
   st.split("ppeAssembly");
