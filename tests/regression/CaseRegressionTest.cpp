@@ -197,6 +197,37 @@ std::map<std::string, test::Deviation> deviationTable(const fs::path& dir) {
 }
 } // namespace
 
+// timeScheme midpoint: the step's operators built at x^n + dt u^n / 2 with projectionTheta 0.5
+// (MidpointConfiguration.cpp). Taylor-Green at 25 x 25 particles to t = 1, deltaT 0.02 and 0.01, the velocity RMS
+// error over every particle against the exact decaying vortex. Measured: midpoint 0.0085 -> 0.00057 (order 3.9,
+// down to the spatial error of 25 x 25); the negative control, the euler scheme at theta 1, 0.0326 -> 0.0171
+// (order 0.93), 30 times the midpoint error at deltaT 0.01.
+TEST(Regression, TaylorGreenMidpointSchemeIsSecondOrderInTime) {
+  std::map<std::string, double> error;
+  for (const std::string scheme : {"euler", "midpoint"})
+    for (const std::string dt : {"0.02", "0.01"}) {
+      test::CaseOverrides o = coarseTaylorGreen("1");
+      o["constant/geometry.yaml"]["spacing"] = "spacing: 0.04";
+      o["system/controlDict.yaml"]["cfl"] = "cfl: 0.2\ndeltaT: " + dt;
+      o["system/solver.yaml"]["referenceVelocity"] =
+          "referenceVelocity: 1\n" + std::string(scheme == "midpoint" ? "timeScheme: midpoint\nprojectionTheta: 0.5" : "");
+      const auto dir = test::caseCopy("taylorGreen", "regression/taylorGreen_" + scheme + "_dt" + dt, o);
+      std::ofstream(dir / "system/sample.yaml")
+          << "analytic:\n  - {name: velocity, field: velocity, expression: [\"-cos(2*pi*x)*sin(2*pi*y)*exp(-8*pi^2*0.01*t)\", "
+             "\"sin(2*pi*x)*cos(2*pi*y)*exp(-8*pi^2*0.01*t)\"]}\n";
+      runCase(dir);
+      error[scheme + dt] = deviationTable(dir)["velocity (all fluid particles)"].rms;
+      std::cout << scheme << " deltaT " << dt << ": velocity RMS " << error[scheme + dt] << "\n";
+    }
+  const double midpoint = std::log2(error["midpoint0.02"] / error["midpoint0.01"]);
+  const double euler = std::log2(error["euler0.02"] / error["euler0.01"]);
+  std::cout << "order in dt: midpoint " << midpoint << ", euler " << euler << "\n";
+  EXPECT_GT(midpoint, 1.8);
+  EXPECT_GT(euler, 0.8); // the negative control: first order
+  EXPECT_LT(euler, 1.2);
+  EXPECT_LT(10 * error["midpoint0.01"], error["euler0.01"]);
+}
+
 // Taylor-Couette flow between a rotating inner cylinder and a fixed outer one: both walls curved, no corners, so
 // the error is the wall treatment's own. Measured at 10 and 20 particles across the gap (t = 10, steady to
 // 3e-5): second order in velocity and pressure over every fluid particle (0.0058 -> 0.0014 U, order 2.05;

@@ -980,13 +980,13 @@ Case loadCase(const std::string& dir, const LibraryLoader& loadLibraries) {
   if (physics) extractPhysics({*physics, c.path(kPhysicsFile), "physics"}, dim, c.physics);
 
   auto solver = loadFile(kSolverFile, kSolverSection, yaml::parameterSchema(kSolverSection), false, nullptr);
-  c.solver = solver ? yaml::readParameters(*solver, kSolverSection) : ParameterValues::defaults(kSolverSection);
+  c.solver = solver ? yaml::readParameters(*solver, kSolverSection, c.path(kSolverFile)) : ParameterValues::defaults(kSolverSection);
 
   auto sample = loadFile(kSampleFile, "sample", sampleSchema(dim), false, nullptr);
   if (sample) extractSample({*sample, c.path(kSampleFile), "sample"}, dir, c.sample, errors);
 
   auto diffusion = loadFile(kDiffusionFile, kDiffusionSection, yaml::parameterSchema(kDiffusionSection), false, nullptr);
-  c.diffusion = diffusion ? yaml::readParameters(*diffusion, kDiffusionSection) : ParameterValues::defaults(kDiffusionSection);
+  c.diffusion = diffusion ? yaml::readParameters(*diffusion, kDiffusionSection, c.path(kDiffusionFile)) : ParameterValues::defaults(kDiffusionSection);
   if (c.control.application == Application::Diffusion && geometry && dim) checkDiffusionCase(c, errors);
 
   YAML::Emitter out;

@@ -55,7 +55,7 @@ Schema parameterSchema(const std::string& section) {
   return s;
 }
 
-ParameterValues readParameters(const YAML::Node& document, const std::string& section) {
+ParameterValues readParameters(const YAML::Node& document, const std::string& section, const std::string& file) {
   ParameterValues values = ParameterValues::defaults(section);
   for (const ParameterGroup* g : parameterGroups(section)) {
     const YAML::Node map = g->key().empty() ? document : (document.IsMap() ? document[g->key()] : YAML::Node());
@@ -64,7 +64,10 @@ ParameterValues readParameters(const YAML::Node& document, const std::string& se
       const YAML::Node n = map[p.name];
       if (!n.IsDefined()) continue;
       const auto v = valueOf(n, p.type);
-      if (v && p.problem(*v).empty()) values.set(g->path(p.name), *v);
+      if (v && p.problem(*v).empty()) {
+        values.set(g->path(p.name), *v);
+        values.setLocation(g->path(p.name), {file, n.Mark().line + 1, n.Mark().column + 1, g->path(p.name)});
+      }
     }
   }
   return values;

@@ -191,6 +191,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
   st.n = n;
   st.h = h;
   st.dt = dt;
+  st.stepsBefore = step_;
   info.timings.add("other", since(t));
   for (auto& [name, module] : impl_->modules) {
     st.mark = clk::now();

@@ -93,12 +93,20 @@ public:
   // Set a declared parameter; a path not declared in the section, a value of another type or out of its range or
   // choices is a UserError naming the valid ones.
   void set(const std::string& path, Value value);
+  // Where a value was read from (file, line, key), for errors that involve several parameters; a value left at
+  // its default has only its key.
+  void setLocation(const std::string& path, ErrorLocation where) { where_[path] = std::move(where); }
+  ErrorLocation location(const std::string& path) const {
+    const auto it = where_.find(path);
+    return it != where_.end() ? it->second : ErrorLocation{"", 0, 0, path};
+  }
   const std::string& section() const { return section_; }
 
 private:
   template <class T> const T& get(const std::string& path, ParameterSpec::Type type) const;
   std::string section_;
   std::map<std::string, std::pair<const ParameterSpec*, Value>> values_;
+  std::map<std::string, ErrorLocation> where_;
 };
 
 #define SPH_PARAMETERS_CAT2(a, b) a##b

@@ -11,7 +11,7 @@ namespace sph::yaml {
 Schema parameterSchema(const std::string& section);
 
 // The values of a document validated against parameterSchema(section) (defaults filled in). A value that failed
-// validation was reported there and keeps its default here.
-ParameterValues readParameters(const YAML::Node& document, const std::string& section);
+// validation was reported there and keeps its default here. Each value read keeps its location in `file`.
+ParameterValues readParameters(const YAML::Node& document, const std::string& section, const std::string& file = {});
 
 } // namespace sph::yaml

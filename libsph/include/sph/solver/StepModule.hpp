@@ -83,6 +83,12 @@ template <int D> struct StepState {
   StepInfo& info;
   Index n = 0;
   double h = 0, dt = 0;
+  long stepsBefore = 0; // steps done before this one (0: the run's first step; a restart continues the count)
+  // The time scheme (MidpointConfiguration.cpp): the fraction c of dt u^n the fluid has moved before the operators
+  // were built (the projection moves it the rest of the way, x^n+1 = x^n + dt ((1 - theta) u^n + theta u^n+1)),
+  // and whether this step's projection makes u^n+1 itself divergence-free (theta = 1 for this step).
+  double moved = 0;
+  bool fullProjection = false;
   NeighbourList<D> neighbours;
   Stencil ppeLaplacian, ownViscousLaplacian, gradient;
   const Stencil* viscousLaplacian = nullptr;

@@ -282,7 +282,7 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) us.row(i) += gdt.transpose();
   // theta projection (step 5-6): the PPE makes w = u^n + theta (u^n+1 - u^n) divergence-free
-  const double theta = theta_;
+  const double theta = st.fullProjection ? 1.0 : theta_;
   const Eigen::VectorXd div = theta == 1.0 ? divergence(grad, us) : divergence(grad, u + theta * (us - u));
   st.split("projection"); // (the divergence)
 
@@ -391,8 +391,14 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
       us(i, d) -= dt / rho * gi;
     }
   }
-  // u still holds u^n here (no copy needed): move with us = u^n+1, or with the divergence-free w for theta < 1
-  if (theta == 1.0) {
+  // u still holds u^n here (no copy needed): move with us = u^n+1, or with the divergence-free w for theta < 1;
+  // the part st.moved dt u^n of that move was made before the operators were built (the midpoint time scheme)
+  if (st.moved > 0) {
+    const double cn = 1 - theta - st.moved;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i)
+      if (fluid[size_t(i)]) X.position.row(i) += dt * (cn * u.row(i) + theta * us.row(i));
+  } else if (theta == 1.0) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
       if (fluid[size_t(i)]) X.position.row(i) += dt * us.row(i);
