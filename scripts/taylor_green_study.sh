@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # taylor_green_study.sh: the Taylor-Green vortex (cases/taylorGreen, nu = 0.01) at several spacings with one set of
 # solver controls, to t = ENDTIME (default 1); the velocity and pressure errors over every particle against the exact
-# decaying vortex (sample.yaml analytic), for measuring the order in space (fixed cfl) and in time (CFL=...).
+# decaying vortex (sample.yaml analytic), for measuring the order in space (fixed cfl) and in time (CFL=... or a
+# fixed step DT=...).
 #
 #   scripts/taylor_green_study.sh NAME "SOLVER_YAML" DX [DX ...]
 #   e.g. CFL=0.1 scripts/taylor_green_study.sh theta06 "projectionTheta: 0.6" 0.02 0.01
+#        DT=0.01 scripts/taylor_green_study.sh midpoint_dt0.01 "$(printf 'timeScheme: midpoint\nprojectionTheta: 0.5')" 0.04
 #
 # SOLVER_YAML is written into system/solver.yaml after `ppe: {tolerance: 1.0e-8}` and `referenceVelocity: 1`
 # (shifting is the solver's default, A = 2, unless SOLVER_YAML sets it). Runs go to ${STUDY_DIR:-build/studies}/
@@ -23,6 +25,7 @@ for dx in "$@"; do
     sed -i "s/^endTime:.*/endTime: ${ENDTIME:-1}/; s/^writeInterval:.*/writeInterval: ${ENDTIME:-1}/" "$run/system/controlDict.yaml"
     sed -i "s/^writeFields:.*/writeFields: [velocity, pressure]/" "$run/system/controlDict.yaml"
     if [[ -n ${CFL:-} ]]; then sed -i "s/^cfl:.*/cfl: $CFL/" "$run/system/controlDict.yaml"; fi
+    if [[ -n ${DT:-} ]]; then echo "deltaT: $DT" >> "$run/system/controlDict.yaml"; fi
     printf 'ppe: {tolerance: 1.0e-8}\nreferenceVelocity: 1\n%s\n' "$solver" > "$run/system/solver.yaml"
     cat > "$run/system/sample.yaml" <<S
 analytic:
@@ -32,6 +35,6 @@ S
     build/bin/sphRun -case "$run" -threads "${THREADS:-1}" --no-progress > "$run/log.txt" 2>&1 ||
       { echo "$run: failed: $(tail -1 "$run/log.txt")"; continue; }
   fi
-  echo "$run: $(grep -o 'in [0-9.]* s' "$run/log.txt" | tail -1)"
+  echo "$run: $(grep -o 'steps to t = [0-9.]* in [0-9.]* s' "$run/log.txt" | tail -1)"
   grep "vs reference" "$run/log.txt" | sed 's/^/  /'
 done

@@ -124,7 +124,8 @@ TEST(Regression, TaylorGreenRe1000ThetaProjectionRemovesMostOfTheDamping) {
     test::CaseOverrides o = coarseTaylorGreen("0.5");
     o["constant/physics.yaml"]["viscosity"] = "viscosity: 0.001";
     o["system/schemes.yaml"]["hOverDx"] = "hOverDx: 1.2"; // the Re = 1000 cavity's
-    o["system/solver.yaml"]["referenceVelocity"] = "referenceVelocity: 1\nprojectionTheta: " + theta;
+    o["system/solver.yaml"]["timeScheme"] = "timeScheme: euler";
+    o["system/solver.yaml"]["projectionTheta"] = "projectionTheta: " + theta;
     const auto dir = test::caseCopy("taylorGreen", "regression/taylorGreenRe1000_theta" + theta, o);
     runCase(dir);
     excess[theta] = decayRateExcess(dir, 0.001);
@@ -142,6 +143,8 @@ TEST(Regression, TaylorGreenExtrapolatedWarmStartSavesIterations) {
   for (const std::string warm : {"extrapolated", "previous"}) {
     test::CaseOverrides o = coarseTaylorGreen("0.2");
     o["system/solver.yaml"]["ppe"] = "ppe: {tolerance: 1.0e-8, warmStart: " + warm + "}";
+    o["system/solver.yaml"]["timeScheme"] = "timeScheme: euler"; // (its pressure changes smoothly from step to step)
+    o["system/solver.yaml"]["projectionTheta"] = "projectionTheta: 1";
     const auto dir = test::caseCopy("taylorGreen", "regression/taylorGreen_warmStart_" + warm, o);
     runCase(dir);
     double sum = 0;
@@ -209,12 +212,9 @@ TEST(Regression, TaylorGreenMidpointSchemeIsSecondOrderInTime) {
       test::CaseOverrides o = coarseTaylorGreen("1");
       o["constant/geometry.yaml"]["spacing"] = "spacing: 0.04";
       o["system/controlDict.yaml"]["cfl"] = "cfl: 0.2\ndeltaT: " + dt;
-      o["system/solver.yaml"]["referenceVelocity"] =
-          "referenceVelocity: 1\n" + std::string(scheme == "midpoint" ? "timeScheme: midpoint\nprojectionTheta: 0.5" : "");
+      o["system/solver.yaml"]["timeScheme"] = "timeScheme: " + scheme;
+      o["system/solver.yaml"]["projectionTheta"] = std::string("projectionTheta: ") + (scheme == "midpoint" ? "0.5" : "1");
       const auto dir = test::caseCopy("taylorGreen", "regression/taylorGreen_" + scheme + "_dt" + dt, o);
-      std::ofstream(dir / "system/sample.yaml")
-          << "analytic:\n  - {name: velocity, field: velocity, expression: [\"-cos(2*pi*x)*sin(2*pi*y)*exp(-8*pi^2*0.01*t)\", "
-             "\"sin(2*pi*x)*cos(2*pi*y)*exp(-8*pi^2*0.01*t)\"]}\n";
       runCase(dir);
       error[scheme + dt] = deviationTable(dir)["velocity (all fluid particles)"].rms;
       std::cout << scheme << " deltaT " << dt << ": velocity RMS " << error[scheme + dt] << "\n";

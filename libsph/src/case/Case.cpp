@@ -981,6 +981,7 @@ Case loadCase(const std::string& dir, const LibraryLoader& loadLibraries) {
 
   auto solver = loadFile(kSolverFile, kSolverSection, yaml::parameterSchema(kSolverSection), false, nullptr);
   c.solver = solver ? yaml::readParameters(*solver, kSolverSection, c.path(kSolverFile)) : ParameterValues::defaults(kSolverSection);
+  for (UserError& e : checkParameterRules(c.solver)) errors.push_back(std::move(e));
 
   auto sample = loadFile(kSampleFile, "sample", sampleSchema(dim), false, nullptr);
   if (sample) extractSample({*sample, c.path(kSampleFile), "sample"}, dir, c.sample, errors);

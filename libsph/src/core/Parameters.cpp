@@ -92,6 +92,22 @@ void addParameterGroup(const std::string& section, ParameterGroup group) {
   std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a->order() < b->order(); });
 }
 
+namespace {
+std::map<std::string, std::vector<ParameterRule>>& rules() {
+  static std::map<std::string, std::vector<ParameterRule>> r;
+  return r;
+}
+} // namespace
+
+void addParameterRule(const std::string& section, ParameterRule rule) { rules()[section].push_back(std::move(rule)); }
+
+std::vector<UserError> checkParameterRules(const ParameterValues& values) {
+  std::vector<UserError> errors;
+  for (const auto& rule : rules()[values.section()])
+    if (auto e = rule(values)) errors.push_back(std::move(*e));
+  return errors;
+}
+
 std::vector<const ParameterGroup*> parameterGroups(const std::string& section) {
   std::vector<const ParameterGroup*> v;
   const auto it = table().find(section);

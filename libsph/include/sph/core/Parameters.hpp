@@ -11,6 +11,7 @@
 #pragma once
 #include "sph/core/Error.hpp"
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -109,9 +110,19 @@ private:
   std::map<std::string, ErrorLocation> where_;
 };
 
+// A rule that involves several parameters of a section, registered by the part that reads them (next to its
+// SPH_PARAMETERS): it returns the error of an inconsistent combination, or nothing. Case loading runs every rule
+// of the section, so `sphRun --validate` reports the combination with the other errors.
+using ParameterRule = std::function<std::optional<UserError>(const ParameterValues&)>;
+void addParameterRule(const std::string& section, ParameterRule rule);
+std::vector<UserError> checkParameterRules(const ParameterValues& values);
+
 #define SPH_PARAMETERS_CAT2(a, b) a##b
 #define SPH_PARAMETERS_CAT(a, b) SPH_PARAMETERS_CAT2(a, b)
 #define SPH_PARAMETERS(section, group)                                                                          \
   static const bool SPH_PARAMETERS_CAT(sph_parameters_, __LINE__) = (::sph::addParameterGroup(section, group), true)
+
+#define SPH_PARAMETER_RULE(section, rule)                                                                      \
+  static const bool SPH_PARAMETERS_CAT(sph_parameter_rule_, __LINE__) = (::sph::addParameterRule(section, rule), true)
 
 } // namespace sph

@@ -27,18 +27,24 @@ SPH_PARAMETERS(kSolverSection,
                            "midpoint: at x^n + (1 - projectionTheta) dt u^n, where the velocity the particles move "
                            "with belongs (second order in dt with projectionTheta 0.5; needs projectionTheta < 1)"));
 
+namespace {
+// midpoint with theta = 1 would be the euler scheme under another name
+std::optional<UserError> midpointProblem(const ParameterValues& p) {
+  if (p.choice("timeScheme") != "midpoint" || p.number("projectionTheta") < 1.0) return std::nullopt;
+  return UserError(p.location("timeScheme"), "midpoint needs projectionTheta < 1 (with 1 the midpoint is the start of the step)",
+                   "set projectionTheta: 0.5 for second order in dt, or timeScheme: euler");
+}
+} // namespace
+SPH_PARAMETER_RULE(kSolverSection, midpointProblem);
+
 template <int D> class MidpointConfiguration : public StepModule<D> {
 public:
   explicit MidpointConfiguration(double theta) : theta_(theta) {}
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
     const ParameterValues& p = scene.settings.parameters;
     if (p.choice("timeScheme") != "midpoint") return nullptr;
-    const double theta = p.number("projectionTheta");
-    if (theta >= 1.0)
-      throw UserError(p.location("timeScheme"),
-                      "midpoint needs projectionTheta < 1 (with 1 the midpoint is the start of the step)",
-                      "set projectionTheta: 0.5 for second order in dt, or timeScheme: euler");
-    return std::make_unique<MidpointConfiguration>(theta);
+    if (auto e = midpointProblem(p)) throw *e;
+    return std::make_unique<MidpointConfiguration>(p.number("projectionTheta"));
   }
   std::string describe() const override { return "midpoint(x^n + " + formatNumber(1 - theta_) + " dt u^n)"; }
   void run(StepState<D>& st) override {
