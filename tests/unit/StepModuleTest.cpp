@@ -21,7 +21,7 @@ std::vector<std::string> created(const IsphSettings<2>& s, bool walls) {
 TEST(StepModule, TableIsInStepOrder) {
   std::vector<std::string> names;
   for (const auto& e : stepModules<2>()) names.push_back(e.name);
-  const std::vector<std::string> expected{"neighbours", "freeSurface", "stencils", "spray", "shiftingGradient", "walls",
+  const std::vector<std::string> expected{"midpoint", "neighbours", "freeSurface", "stencils", "spray", "shiftingGradient", "walls",
                                           "viscosity", "bodyForce", "projection", "shifting", "domain"};
   EXPECT_EQ(names, expected);
   ASSERT_EQ(stepModules<3>().size(), stepModules<2>().size());
@@ -65,6 +65,48 @@ TEST(StepModule, BodyForceAddsToThePredictedVelocityOfFluidRows) {
   EXPECT_EQ(us.row(1), Eigen::RowVector2d(0.5, 0.5)); // walls: untouched
   EXPECT_EQ(us.row(2), Eigen::RowVector2d(0.75, 0.0));
   EXPECT_EQ(cloud.vector("velocity").row(0), Eigen::RowVector2d(0.5, 0.5)); // u itself is not changed
+}
+
+// timeScheme midpoint (MidpointConfiguration.cpp): the fluid, not the walls, moves (1 - theta) dt u^n before the
+// operators are built, and the projection is told how far; the run's first step does not move and projects fully;
+// theta = 1 is refused.
+TEST(StepModule, MidpointMovesTheFluidToWhereItsVelocityBelongs) {
+  IsphSettings<2> s;
+  s.parameters.set("timeScheme", std::string("midpoint"));
+  s.parameters.set("projectionTheta", 0.5);
+  StepScene<2> scene{s, true, {}, "ilu0", false};
+  std::unique_ptr<StepModule<2>> module;
+  for (const auto& e : stepModules<2>())
+    if (e.name == "midpoint") module = e.make(scene);
+  ASSERT_TRUE(module);
+  ParticleCloud<2> cloud(2);
+  cloud.vector("velocity").setConstant(2.0);
+  SolverState<2> solver;
+  solver.fluid = {1, 0}; // particle 1 is a wall
+  Boundaries<2> boundaries;
+  StepInfo info;
+  StepState<2> first{s, solver, boundaries, cloud, info};
+  first.n = 2;
+  first.dt = 0.1;
+  module->run(first); // the run's first step
+  EXPECT_TRUE(first.fullProjection);
+  EXPECT_EQ(first.moved, 0.0);
+  EXPECT_EQ(cloud.position.row(0), Eigen::RowVector2d(0, 0));
+  StepState<2> later{s, solver, boundaries, cloud, info};
+  later.n = 2;
+  later.dt = 0.1;
+  later.stepsBefore = 7;
+  module->run(later);
+  EXPECT_FALSE(later.fullProjection);
+  EXPECT_EQ(later.moved, 0.5);
+  EXPECT_NEAR(cloud.position(0, 0), 0.1, 1e-15); // (1 - 0.5) * 0.1 * 2
+  EXPECT_EQ(cloud.position.row(1), Eigen::RowVector2d(0, 0)); // walls stay
+  s.parameters.set("projectionTheta", 1.0);
+  for (const auto& e : stepModules<2>())
+    if (e.name == "midpoint") EXPECT_THROW(e.make(scene), UserError);
+  s.parameters.set("timeScheme", std::string("euler"));
+  for (const auto& e : stepModules<2>())
+    if (e.name == "midpoint") EXPECT_EQ(e.make(scene), nullptr);
 }
 
 namespace {
