@@ -28,6 +28,9 @@
 //      orthogonal projection of u*, which takes (dt^2/2) |grad p|^2 of kinetic energy per step (25 % of nu in
 //      Taylor-Green at Re = 1000, cfl 0.2). theta -> 1/2 makes the pressure's work vanish (Crank-Nicolson-like)
 //      but the divergence of u^n+1, -(1 - theta)/theta that of u^n, is then no longer damped.
+//      With every operator built at x^n while w belongs to the middle of the step, the step is first order in dt
+//      for any theta; timeScheme: midpoint (sph/solver/modules/MidpointConfiguration.cpp) moves the fluid to
+//      x^n + (1 - theta) dt u^n before step 1 and the rest of the way here, second order in dt with theta = 1/2.
 //   7. shifting    dr_i = -D grad C_i, grad C_i = sum_j V_j [1 + R (w_ij/W(dx))^n] grad w_ij, D = A h |u_i| dt,
 //                  |dr_i| <= maxShift dx; then u_i += dr_i . grad u_i, p_i += dr_i . grad p_i
 // A scene with a free surface (freeSurface.enabled; sph/solver/modules/FreeSurface.cpp) finds the surface after
