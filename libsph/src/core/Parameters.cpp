@@ -103,8 +103,10 @@ void addParameterRule(const std::string& section, ParameterRule rule) { rules()[
 
 std::vector<UserError> checkParameterRules(const ParameterValues& values) {
   std::vector<UserError> errors;
-  for (const auto& rule : rules()[values.section()])
-    if (auto e = rule(values)) errors.push_back(std::move(*e));
+  const auto it = rules().find(values.section());
+  if (it != rules().end())
+    for (const auto& rule : it->second)
+      if (auto e = rule(values)) errors.push_back(std::move(*e));
   return errors;
 }
 

@@ -391,22 +391,13 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
       us(i, d) -= dt / rho * gi;
     }
   }
-  // u still holds u^n here (no copy needed): move with us = u^n+1, or with the divergence-free w for theta < 1;
-  // the part st.moved dt u^n of that move was made before the operators were built (the midpoint time scheme)
-  if (st.moved > 0) {
-    const double cn = 1 - theta - st.moved;
+  // u still holds u^n here (no copy needed): move with the divergence-free w = (1 - theta) u^n + theta u^n+1, less
+  // the part st.moved dt u^n made before the operators were built (the midpoint time scheme). (At theta = 1 and
+  // moved = 0 the u^n term is an exact zero: the same positions as moving with u^n+1 alone.)
+  const double cn = 1 - theta - st.moved;
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i)
-      if (fluid[size_t(i)]) X.position.row(i) += dt * (cn * u.row(i) + theta * us.row(i));
-  } else if (theta == 1.0) {
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i)
-      if (fluid[size_t(i)]) X.position.row(i) += dt * us.row(i);
-  } else {
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i)
-      if (fluid[size_t(i)]) X.position.row(i) += dt * ((1 - theta) * u.row(i) + theta * us.row(i));
-  }
+  for (Index i = 0; i < n; ++i)
+    if (fluid[size_t(i)]) X.position.row(i) += dt * (cn * u.row(i) + theta * us.row(i));
   u = us;
   st.divergence = div;
   st.pressureGradient = std::move(gp);
