@@ -50,6 +50,10 @@ pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre REQUIRED)
 find_library(HYPRE_LIBRARY HYPRE REQUIRED)
+# Zoltan (recursive coordinate bisection for the decomposed runs, sph/parallel/Partition.hpp); Debian
+# libtrilinos-zoltan-dev ships no CMake or pkg-config file either.
+find_path(ZOLTAN_INCLUDE_DIR zoltan.h PATH_SUFFIXES trilinos REQUIRED)
+find_library(ZOLTAN_LIBRARY NAMES trilinos_zoltan zoltan REQUIRED)
 
 include(cmake/SphPlugin.cmake)
 include(GNUInstallDirs)

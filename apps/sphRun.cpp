@@ -11,6 +11,8 @@
 // registry with its kind, and then runs the application: `operators` (sph/app/OperatorPipeline.hpp) or `isph`
 // (sph/app/IsphCase.hpp). SIGTERM and SIGINT ask an isph run to stop cleanly (sph/case/StopRequest.hpp).
 // --check-output reads the newest checkpoint and every file listed in VTK/*.pvd back (after a crash or kill -9).
+// Under mpirun (mpirun -np N sphRun -case DIR -threads T) every process is one rank of a decomposed isph run
+// (sph/app/DecomposedSolver.hpp); rank 0 prints and writes the output.
 // Exit codes: 0 success (also after a requested stop), 1 bad input or failed health check (every problem
 // printed as file:line:col: key: message), 2 internal error.
 #include "sph/core/Selection.hpp"
@@ -26,6 +28,7 @@
 #include "sph/app/DiffusionCase.hpp"
 #include "sph/app/IsphCase.hpp"
 #include "sph/app/CaseLibraries.hpp"
+#include "sph/parallel/Communicator.hpp"
 
 #include <omp.h>
 
@@ -380,22 +383,32 @@ void printError(const UserError& e) {
 } // namespace
 
 int main(int argc, char** argv) {
+  // Started by mpirun: one rank of a decomposed run (sph/app/DecomposedSolver.hpp). Every rank reads the case;
+  // rank 0 alone prints (the others' log and input errors are its own).
+  if (Communicator::launchedByMpi()) Communicator::initialise();
+  const Communicator world = Communicator::world();
+  if (!world.root()) std::cout.rdbuf(nullptr);
+  auto internal = [&](const std::string& what) {
+    std::cout.flush();
+    std::cerr << "sphRun: internal error" << (world.distributed() ? " on rank " + std::to_string(world.rank()) : std::string())
+              << ": " << what << "\n";
+    if (world.distributed()) MPI_Abort(world.comm(), 2); // the other ranks would wait for this one forever
+    return 2;
+  };
   try {
     return run(parseArgs(argc, argv));
   } catch (const UserErrors& e) {
     std::cout.flush();
-    for (const auto& x : e.errors()) printError(x);
+    if (world.root())
+      for (const auto& x : e.errors()) printError(x);
     return 1;
   } catch (const UserError& e) {
     std::cout.flush();
-    printError(e);
+    if (world.root()) printError(e);
     return 1;
   } catch (const std::exception& e) {
-    std::cout.flush();
-    std::cerr << "sphRun: internal error: " << e.what() << "\n";
-    return 2;
+    return internal(e.what());
   } catch (...) {
-    std::cerr << "sphRun: internal error: unknown exception\n";
-    return 2;
+    return internal("unknown exception");
   }
 }

@@ -12,10 +12,11 @@ target_include_directories(libsph PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(libsph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+# MPI is public: sph/parallel/Communicator.hpp names MPI_Comm.
+target_link_libraries(libsph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX MPI::MPI_CXX
   PRIVATE nanoflann::nanoflann yaml-cpp PkgConfig::MUPARSER ZLIB::ZLIB ${VTK_LIBRARIES} ${CMAKE_DL_LIBS}
-  ${HYPRE_LIBRARY} MPI::MPI_CXX)
-target_include_directories(libsph SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR})
+  ${HYPRE_LIBRARY} ${ZOLTAN_LIBRARY})
+target_include_directories(libsph SYSTEM PRIVATE ${HYPRE_INCLUDE_DIR} ${ZOLTAN_INCLUDE_DIR})
 target_compile_options(libsph PRIVATE -Wall -Wextra)
 # The public headers need C++20: a usage requirement, so it reaches out-of-tree consumers of sph::libsph.
 target_compile_features(libsph PUBLIC cxx_std_20)

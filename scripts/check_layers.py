@@ -25,11 +25,13 @@ BELOW = {
     "plugin": {"core", "kernels", "neighbours", "operators"},
     "boundary": {"core"},
     "linalg": {"core"},
+    "parallel": {"core"},
     "formats": {"core"},
     "verify": {"core", "kernels", "neighbours", "operators", "plugin"},
-    "solver": {"core", "kernels", "neighbours", "operators", "plugin", "boundary", "linalg"},
+    "solver": {"core", "kernels", "neighbours", "operators", "plugin", "boundary", "linalg", "parallel"},
     "case": {"core", "kernels", "neighbours", "operators", "plugin", "boundary", "linalg", "formats"},
-    "app": {"core", "kernels", "neighbours", "operators", "plugin", "boundary", "linalg", "formats", "verify", "solver", "case"},
+    "app": {"core", "kernels", "neighbours", "operators", "plugin", "boundary", "linalg", "parallel", "formats", "verify",
+            "solver", "case"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+[<"]([^">]+)[">]')
 

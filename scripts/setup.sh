@@ -15,7 +15,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 BUILD_DIR=${BUILD_DIR:-build}
 BUILD_TYPE=${BUILD_TYPE:-Release}
 packages=(cmake ninja-build g++ pkg-config libgtest-dev
-          libeigen3-dev libnanoflann-dev libyaml-cpp-dev libvtk9-dev libmuparser-dev libhypre-dev python3-matplotlib)
+          libeigen3-dev libnanoflann-dev libyaml-cpp-dev libvtk9-dev libmuparser-dev libhypre-dev libtrilinos-zoltan-dev
+          python3-matplotlib)
 
 installed() { dpkg -s "$1" 2>/dev/null | grep -q '^Status: install ok installed'; }
 

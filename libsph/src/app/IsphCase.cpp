@@ -1,5 +1,6 @@
 // The `isph` application (see sph/app/IsphCase.hpp).
 #include "sph/app/IsphCase.hpp"
+#include "sph/app/DecomposedSolver.hpp"
 #include "sph/boundary/BoundaryConditionTable.hpp"
 #include "sph/core/Version.hpp"
 #include "sph/formats/Checkpoint.hpp"
@@ -109,10 +110,20 @@ template <int D> typename IsphSolver<D>::CarriedState decodeCarried(std::string_
   return s;
 }
 
+// The log of a rank other than the root.
+std::ostream& silent() {
+  static std::ostream none(nullptr);
+  return none;
+}
+
 template <int D> void run(const Case& c, const Registry& reg, const RunOptions& o) {
-  std::ostream& log = *o.log;
+  // A decomposed run (mpirun -np N, sph/app/DecomposedSolver.hpp): every rank reads the case and builds the whole
+  // cloud; the root alone writes files and the log.
+  const Communicator comm = Communicator::world();
+  const bool root = comm.root();
+  std::ostream& log = root ? *o.log : silent();
   const auto wallStart = std::chrono::steady_clock::now();
-  writeResolvedConfig(c);
+  if (root) writeResolvedConfig(c);
   ParticleCloud<D> cloud = buildParticles<D>(c);
   evaluateFields<D>(c, cloud, c.control.startTime);
   cloud.vector("velocity"); // zero unless physics.fields gives an initial velocity
@@ -146,7 +157,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     log << "restart: from " << path << " (libsph " << ck.header.libsphVersion << ")\n";
     resumed = std::move(ck);
     resumedPath = path;
-  } else {
+  } else if (root) {
     const auto old = checkpoints.list();
     for (const auto& f : old) fs::remove(f);
     if (!old.empty()) log << "isph: removed " << old.size() << " checkpoints of an earlier run (use --restart to continue one)\n";
@@ -174,7 +185,12 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   s.parameters = c.solver; // system/solver.yaml, as declared by the parts that read it
   s.domain = domainBox<D>(c);
 
-  IsphSolver<D> solver(reg, s, cloud, std::move(boundaries));
+  auto drive = [&](auto& solver) {
+  constexpr bool decomposed = std::is_same_v<std::decay_t<decltype(solver)>, DecomposedSolver<D>>;
+  // the root's cloud takes every rank's particles (probes, health, output and checkpoints read it)
+  auto gatherCloud = [&] {
+    if constexpr (decomposed) solver.gather(cloud);
+  };
   const double Uref = solver.referenceVelocity();
   const std::vector<char>& isFluid = solver.isFluid();
   solver.setTime(c.control.startTime, 0);
@@ -197,6 +213,9 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   log << "isph: " << D << "D, " << cloud.size() << " particles (" << nFluid << " fluid, " << cloud.size() - nFluid
       << " wall), dx " << s.dx << ", h " << s.hOverDx * s.dx << ", kernel " << c.schemes.kernelName << ", "
       << omp_get_max_threads() << " threads\n";
+  if constexpr (decomposed)
+    log << "isph: decomposed over " << comm.size() << " ranks (Zoltan RCB, halo depth " << solver.haloDepth()
+        << "; output, probes and checkpoints gathered on rank 0)\n";
   log << "isph: active modules:";
   for (const auto& m : solver.activeModules()) log << " " << m << ";";
   log << "\n";
@@ -242,14 +261,15 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   }
   LineSampler<D> sampler(c, s.hOverDx * s.dx);
   fs::create_directories(c.path("postProcessing"));
-  probes.open(resumed ? std::optional<double>(tResume) : std::nullopt);
-  if (!resumed) probes.sample(t0, cloud, isFluid);
+  if (root) probes.open(resumed ? std::optional<double>(tResume) : std::nullopt);
+  if (root && !resumed) probes.sample(t0, cloud, isFluid);
   const std::string logPath = c.path("postProcessing/log.csv");
   std::ofstream steplog;
   {
     std::error_code ec;
     const auto size = fs::file_size(logPath, ec);
-    if (resumed && !ec && size >= st.logBytes) { // drop the rows of steps after the checkpoint
+    if (!root) {
+    } else if (resumed && !ec && size >= st.logBytes) { // drop the rows of steps after the checkpoint
       fs::resize_file(logPath, st.logBytes);
       steplog.open(logPath, std::ios::app);
     } else {
@@ -261,10 +281,11 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   }
 
   auto output = [&](double t) {
+    if (!root) return;
     vtk.write(t, cloud, fields);
     sampler.write(t, cloud);
   };
-  if (resumed) vtk.resume(st.vtkFiles, st.pvdEntries); // the .pvd lists what the checkpoint's run had written
+  if (resumed) { if (root) vtk.resume(st.vtkFiles, st.pvdEntries); } // the .pvd lists what the checkpoint's run had written
   else output(t0);
 
   // Checkpoints. One is due by schedule (controlDict.checkpoint.interval / steps), on a stop request and at the
@@ -274,6 +295,8 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   std::string lastCheckpoint = resumed ? resumedPath : std::string();
   long lastCheckpointStep = resumed ? solver.stepCount() : -1;
   auto writeCheckpointNow = [&](const std::string& why) {
+    const auto carried = solver.carriedState(); // (collective in a decomposed run)
+    if (!root) return;
     const auto start = std::chrono::steady_clock::now();
     steplog.flush();
     st.vtkFiles = vtk.filesWritten();
@@ -286,7 +309,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     ck.header.plugins = identity.plugins;
     ck.add("configuration", identity.configuration);
     ck.add("particles", encodeParticles<D>(cloud));
-    ck.add("solver", encodeCarried<D>(solver.carriedState()));
+    ck.add("solver", encodeCarried<D>(carried));
     ck.add("run", st.encode());
     lastCheckpoint = checkpoints.write(solver.stepCount(), ck);
     lastCheckpointStep = solver.stepCount();
@@ -316,10 +339,11 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   while (solver.time() < tEnd - 1e-12 * std::max(1.0, std::abs(tEnd))) {
     const auto ts = std::chrono::steady_clock::now();
     StepInfo info = solver.step();
+    gatherCloud();
     st.total += info.timings;
     ++stepsRun;
     neighbourSearches += info.neighbourSearch;
-    probes.sample(info.time, cloud, isFluid);
+    if (root) probes.sample(info.time, cloud, isFluid);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     steplog << info.step << ',' << info.time << ',' << info.dt << ',' << info.kineticEnergy << ',' << info.maxSpeed << ','
             << info.ppeIterations << ',' << info.ppeResidual << ',' << info.illConditionedRows << ','
@@ -327,8 +351,10 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     if (freeSurface) steplog << ',' << std::setprecision(10) << info.fluidVolume << std::setprecision(6);
     steplog << '\n';
 
-    const HealthVerdict health = checkHealth<D>(cloud, isFluid, s.domain, info, limits);
-    if (!health.healthy()) {
+    HealthVerdict health;
+    if (root) health = checkHealth<D>(cloud, isFluid, s.domain, info, limits);
+    if (comm.any(!health.healthy())) {
+      if (!root) throw UserError("stopped: the health check on rank 0 failed");
       steplog.flush();
       auto& flag = cloud.scalar("offending");
       flag.setZero();
@@ -362,7 +388,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     }
     if (cpc.steps && info.step % *cpc.steps == 0) st.checkpointPending = true;
     const bool boundary = solver.preconditionerRebuildDue();
-    if (stopWhy.empty()) stopWhy = stopReason(c.dir);
+    if (stopWhy.empty()) stopWhy = comm.broadcast(root ? stopReason(c.dir) : std::string());
     if (!stopWhy.empty() && (boundary || ++stopWaited > s.ppePreconditionerInterval)) {
       if (boundary) st.checkpointPending = false; // the stop checkpoint stands for a scheduled one here
       break;
@@ -391,7 +417,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   const bool stopped = !stopWhy.empty();
   if (lastCheckpointStep != solver.stepCount())
     writeCheckpointNow(stopped ? "stop: " + stopWhy : std::string(steady ? "steady state" : "end of run"));
-  if (stopped && stopWhy == "stop file") {
+  if (root && stopped && stopWhy == "stop file") {
     std::error_code ec;
     fs::remove(stopFilePath(c.dir), ec);
   }
@@ -402,6 +428,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
 
   const StepTimings& total = st.total;
   const double wall = wallSeconds();
+  if (!root) return;
   {
     std::ofstream t(c.path("postProcessing/timings.csv")); // one row per step module, as the log lists them
     t << "module,seconds\n";
@@ -428,6 +455,18 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   if (stopped)
     log << "isph: stopped (" << stopWhy << ") at step " << solver.stepCount() << ", t = " << solver.time()
         << "; continue with: sphRun -case " << c.dir << " --restart\n";
+  };
+  if (comm.distributed()) {
+    if (s.parameters.flag("freeSurface.enabled"))
+      throw UserError(c.path("system/solver.yaml") + ": freeSurface.enabled: a free surface does not run on " +
+                          std::to_string(comm.size()) + " ranks yet",
+                      "run the case on one rank (without mpirun)");
+    DecomposedSolver<D> solver(reg, s, cloud, [&](const ParticleCloud<D>& x) { return caseBoundaries<D>(c, x); }, comm);
+    drive(solver);
+  } else {
+    IsphSolver<D> solver(reg, s, cloud, std::move(boundaries));
+    drive(solver);
+  }
 }
 } // namespace
 

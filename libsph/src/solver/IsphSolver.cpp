@@ -82,8 +82,12 @@ template <int D> struct IsphSolver<D>::Impl {
 };
 
 template <int D>
-IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<D>& cloud, Boundaries<D> boundaries)
-    : impl_(std::make_unique<Impl>()), s_(std::move(s)), cloud_(cloud), boundaries_(std::move(boundaries)) {
+IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<D>& cloud, Boundaries<D> boundaries,
+                          const Halo<D>* halo)
+    : impl_(std::make_unique<Impl>()), s_(std::move(s)), cloud_(cloud), boundaries_(std::move(boundaries)), halo_(halo) {
+  SPH_CHECK(!halo || halo->owned() + halo->copies() == cloud.size(), "halo of " << (halo ? halo->owned() + halo->copies() : 0)
+                                                                          << " particles for a cloud of " << cloud.size());
+  impl_->state.halo = halo;
   SPH_CHECK(Index(boundaries_.modelOf.size()) == cloud_.size(), "boundary model index size");
   isFluid_.resize(size_t(cloud_.size()));
   for (size_t i = 0; i < isFluid_.size(); ++i) {
@@ -109,6 +113,7 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
       wallVelocity_[size_t(w.particle[k])] = w.velocity[k];
       wallSpeed = std::max(wallSpeed, w.velocity[k].norm());
     }
+  if (halo_) wallSpeed = halo_->comm().max(wallSpeed);
   const ParameterValues& pv = s_.parameters;
   viscousNumber_ = pv.number("viscousNumber");
   reorderParticles_ = pv.flag("reorderParticles");
@@ -124,7 +129,9 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
   SPH_CHECK(parseKrylovSolver(pv.choice("ppe.solver"), krylov), "ppe.solver " << pv.choice("ppe.solver"));
   gmres_ = resolveKrylovSolver(krylov, impl_->state.preconditioner->name()) == KrylovSolver::Gmres;
   // the step's modules: every registered one the scene needs, in their order
-  StepScene<D> scene{s_, !impl_->state.walls.empty(), {}, impl_->state.preconditioner->name(), gmres_};
+  // (every rank runs the same modules: a rank without walls of its own still has the walls module of the scene)
+  const bool walls = halo_ ? halo_->comm().any(!impl_->state.walls.empty()) : !impl_->state.walls.empty();
+  StepScene<D> scene{s_, walls, {}, impl_->state.preconditioner->name(), gmres_};
   for (size_t j = 0; j < boundaries_.models.size(); ++j)
     scene.wallModels.push_back((j < boundaries_.names.size() ? boundaries_.names[j] : std::to_string(j)) + ": " +
                                std::to_string(impl_->state.wallPoints[j].size()));
@@ -153,9 +160,10 @@ template <int D> std::vector<std::string> IsphSolver<D>::ppeLaplacianRowModels()
 template <int D> double IsphSolver<D>::kineticEnergy() const {
   const auto& u = cloud_.vector("velocity");
   double ke = 0;
-  for (Index i = 0; i < cloud_.size(); ++i)
+  const Index own = halo_ ? halo_->owned() : cloud_.size(); // (between steps the own particles come first)
+  for (Index i = 0; i < own; ++i)
     if (isFluid_[size_t(i)]) ke += 0.5 * s_.density * cloud_.volume[i] * u.row(i).squaredNorm();
-  return ke;
+  return halo_ ? halo_->comm().sum(ke) : ke;
 }
 
 template <int D> StepInfo IsphSolver<D>::step() {
@@ -171,6 +179,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
 #pragma omp parallel for schedule(static) reduction(max : umax)
   for (Index i = 0; i < n; ++i)
     umax = std::max(umax, isFluid_[size_t(i)] ? velocity.row(i).norm() : wallVelocity_[size_t(i)].norm());
+  if (halo_) umax = halo_->comm().max(umax);
   double dt = umax > 0 ? s_.cfl * h / umax : s_.dtMax;
   if (s_.viscosity > 0) dt = std::min(dt, viscousNumber_ * h * h / s_.viscosity);
   dt = std::min(dt, s_.dtMax);
@@ -209,9 +218,9 @@ template <int D> StepInfo IsphSolver<D>::step() {
   double md = 0, ms = 0; // maxima: the same for any thread count
 #pragma omp parallel for schedule(static) reduction(max : md, ms)
   for (Index i = 0; i < n; ++i)
-    if (fluid[size_t(i)]) { md = std::max(md, std::abs(st.divergence[i])); ms = std::max(ms, u.row(i).norm()); }
-  info.maxDivergence = md;
-  info.maxSpeed = ms;
+    if (fluid[size_t(i)] && sv.owns(i)) { md = std::max(md, std::abs(st.divergence[i])); ms = std::max(ms, u.row(i).norm()); }
+  info.maxDivergence = halo_ ? halo_->comm().max(md) : md;
+  info.maxSpeed = halo_ ? halo_->comm().max(ms) : ms;
   inCellOrder.restore();
   info.kineticEnergy = kineticEnergy();
   info.timings.add("other", since(t));
@@ -226,9 +235,15 @@ template <int D> void IsphSolver<D>::useOrder(std::vector<Index> order) {
   im.walls.clear();
   im.inverseOrder.resize(n);
   for (size_t k = 0; k < n; ++k) im.inverseOrder[size_t(im.order[k])] = Index(k);
+  if (halo_) { // a rank's own particles are the first in the caller's order; only they have rows and wall ties
+    im.own.resize(n);
+    im.rows.resize(n);
+    for (size_t k = 0; k < n; ++k) im.own[k] = halo_->own(im.order[k]);
+  }
   for (size_t k = 0; k < n; ++k) {
     im.fluid[k] = isFluid_[size_t(im.order[k])];
-    if (!im.fluid[k]) im.walls.push_back(Index(k));
+    if (halo_) im.rows[k] = im.fluid[k] && im.own[k];
+    if (!im.fluid[k] && im.owns(Index(k))) im.walls.push_back(Index(k));
   }
   // Wall particles in cell order, grouped by model. The cloud is in the caller's order here (between steps).
   const size_t models = boundaries_.models.size();

@@ -44,6 +44,7 @@
 #include "sph/operators/Operator.hpp"
 #include "sph/plugin/Registry.hpp"
 #include "sph/linalg/KrylovSolver.hpp"
+#include "sph/parallel/Halo.hpp"
 
 #include <functional>
 #include <memory>
@@ -130,7 +131,12 @@ template <int D> class IsphSolver {
 public:
   // cloud: all particles; its vector field "velocity" is the initial velocity. A referenceVelocity of 0 in the
   // settings becomes the largest wall speed.
-  IsphSolver(const Registry& registry, IsphSettings<D> settings, ParticleCloud<D>& cloud, Boundaries<D> boundaries);
+  // halo: one rank of a decomposed run (sph/parallel/Halo.hpp): the cloud is the rank's working cloud, its own
+  // particles first; only their rows are computed, the copies take their owners' values between the parts of the
+  // step, the pressure is solved as one distributed system, and the step's statistics (dt, maxima, energy) are
+  // over all ranks. Null: a single rank.
+  IsphSolver(const Registry& registry, IsphSettings<D> settings, ParticleCloud<D>& cloud, Boundaries<D> boundaries,
+             const Halo<D>* halo = nullptr);
   ~IsphSolver();
 
   StepInfo step();
@@ -181,6 +187,7 @@ private:
   long step_ = 0;
   double viscousNumber_ = 0, referenceVelocity_ = 0;
   bool reorderParticles_ = true, gmres_ = false;
+  const Halo<D>* halo_ = nullptr;
 };
 
 } // namespace sph

@@ -48,6 +48,12 @@ template <int D> struct SolverState {
   Index lastPairCount = 0;          // the last neighbour list's pairs (its size hint for the next one)
   std::unique_ptr<VerletList<D>> neighbourCandidates; // the neighbour module's Verlet list (invalidated by a new order)
   int preconditionerIterations = 0; // iterations of the first solve after the last refresh
+  // One rank of a decomposed run (null: a single rank): own[k] for the particles this rank computes (cell order;
+  // the others are copies, sph/parallel/Halo.hpp), rows = fluid and own (the rows of the neighbour search).
+  const Halo<D>* halo = nullptr;
+  std::vector<char> own, rows;
+  bool owns(Index k) const { return own.empty() || own[size_t(k)]; }
+  const std::vector<char>& searchedRows() const { return halo ? rows : fluid; }
 };
 
 // Where a fluid particle lies relative to a free surface (sph/solver/modules/FreeSurface.cpp); the output field
@@ -106,6 +112,15 @@ template <int D> struct StepState {
     if (!predicted) predicted = cloud.vector("velocity");
     return *predicted;
   }
+  // A decomposed run's copies take their owners' values of a field (cell order); a no-op on a single rank.
+  void exchange(Eigen::VectorXd& f) const {
+    if (solver.halo) solver.halo->exchange(f, solver.inverseOrder);
+  }
+  void exchange(typename ParticleCloud<D>::VectorField& f) const {
+    if (solver.halo) solver.halo->exchange(f, solver.inverseOrder);
+  }
+  // A sum over this rank's own particles, summed over the ranks.
+  double sumOverRanks(double v) const { return solver.halo ? solver.halo->comm().sum(v) : v; }
   // Seconds since the last mark, added to the timing `name` (for modules with several timed parts).
   void split(const std::string& name);
   std::chrono::steady_clock::time_point mark = std::chrono::steady_clock::now();

@@ -73,7 +73,7 @@ public:
       X.position.row(i) -= (2 * beyond) * n.transpose();
       const double un = u.row(i).dot(n.transpose()), uw = u.row(nearest).dot(n.transpose());
       u.row(i) -= (un - uw) * n.transpose();
-      ++count;
+      count += st.solver.owns(i);
     }
     return count;
   }
@@ -97,12 +97,13 @@ public:
         } else if (x < lo || x > hi) {
           x = x < lo ? std::min(2 * lo - x, lo + 0.5 * s_.dx) : std::max(2 * hi - x, hi - 0.5 * s_.dx);
           u(i, d) = 0.0;
-          ++reflections;
+          reflections += st.solver.owns(i); // (a copy is its owner's to count)
         }
       }
     }
     if (!st.solver.walls.empty()) reflections += throughCurvedWalls(st, gap);
-    st.info.wallReflections = reflections;
+    st.info.wallReflections = Index(st.sumOverRanks(double(reflections)));
+    st.exchange(u); // a decomposed run: the copies' final fluid velocity, which the wall extension reads
     st.extendToWalls(u);
   }
 

@@ -29,7 +29,7 @@ public:
     auto& sv = st.solver;
     if (!sv.neighbourCandidates || sv.neighbourCandidates->skin() != skin_) sv.neighbourCandidates = std::make_unique<VerletList<D>>(skin_);
     const long searches = sv.neighbourCandidates->searches();
-    st.neighbours = sv.neighbourCandidates->update(st.cloud, s.domain, {s.kernel, st.h, s.backend, &sv.fluid, sv.lastPairCount});
+    st.neighbours = sv.neighbourCandidates->update(st.cloud, s.domain, {s.kernel, st.h, s.backend, &sv.searchedRows(), sv.lastPairCount});
     st.info.neighbourSearch = sv.neighbourCandidates->searches() > searches;
     sv.lastPairCount = st.neighbours.pairCount();
     st.info.neighbourCount.resize(size_t(st.n));

@@ -8,6 +8,7 @@
 #include "sph/linalg/Bicgstab.hpp"
 #include "sph/linalg/Gmres.hpp"
 #include "sph/linalg/KrylovSolver.hpp"
+#include "sph/parallel/DistributedPressureSolve.hpp"
 #include "sph/solver/StepModule.hpp"
 
 #include <algorithm>
@@ -84,10 +85,12 @@ template <int D> struct SurfaceRows {
 
 // Rows of the PPE: fluid rows hold the Laplacian stencil, except the free surface's Dirichlet rows (`surface`; no
 // layers without a free surface); wall rows hold their mirror ties.
-template <int D, class Ties, class WallRhs, class Volume>
+// In a decomposed run (st.solver.halo) the sums that scale the system (mean diagonal, total volume, mean of b) are
+// over the own rows of every rank: counted(i) is true for this rank's own rows, sumAll sums over the ranks.
+template <int D, class Ties, class WallRhs, class Volume, class Counted, class SumAll>
 PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const std::vector<Index>& walls,
                       const Ties& ties, const Eigen::VectorXd& div, double rhoOverDt, WallRhs wallRhs,
-                      const Volume& volume, const SurfaceRows<D>& surface) {
+                      const Volume& volume, const SurfaceRows<D>& surface, Counted counted, SumAll sumAll) {
   const Index n = lap.rows();
   PpeSystem sys;
   auto laplacianRow = [&](Index i) { return fluid[size_t(i)] && !surface.layers.dirichlet(i); };
@@ -151,7 +154,7 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
   sys.b = Eigen::VectorXd::Zero(n);
   double meanB = 0;
   for (Index i = 0; i < n; ++i)
-    if (laplacianRow(i)) {
+    if (laplacianRow(i) && counted(i)) {
       fluidDiag += std::abs(diag[i]);
       sys.w[i] = volume[i];
       totalVolume += volume[i];
@@ -160,6 +163,8 @@ PpeSystem assemblePpe(const Stencil& lap, const std::vector<char>& fluid, const 
       meanB += sys.b[i];
       ++nf;
     }
+  fluidDiag = sumAll(fluidDiag), totalVolume = sumAll(totalVolume), meanB = sumAll(meanB);
+  nf = Index(sumAll(double(nf)));
   fluidDiag = nf > 0 && fluidDiag > 0 ? fluidDiag / double(nf) : 1.0;
   const bool nullSpace = surface.layers.empty(); // Dirichlet rows fix the constant
   meanB = nullSpace ? meanB / double(std::max<Index>(nf, 1)) : 0.0;
@@ -190,6 +195,53 @@ void scatter(const Eigen::VectorXd& v, const std::vector<Index>& order, Eigen::V
 }
 
 } // namespace
+
+// The system of one rank of a decomposed run handed to hypre as this rank's rows of one distributed system
+// (sph/parallel/DistributedPressureSolve.hpp): the own rows, numbered after the rows of the lower ranks; a column
+// of a copy takes its owner's number. x: the guess on entry, the solution on the own rows on return (the
+// copies' rows are the caller's to exchange).
+template <int D>
+DistributedSolveResult solveAcrossRanks(const StepState<D>& st, const PpeSystem& sys, Eigen::VectorXd& x, double tolerance,
+                                        int maxIterations, int restart) {
+  const auto& sv = st.solver;
+  const Communicator& comm = sv.halo->comm();
+  const Index n = st.n;
+  std::vector<Index> own;
+  for (Index k = 0; k < n; ++k)
+    if (sv.owns(k)) own.push_back(k);
+  const auto counts = comm.allGather((long long)own.size());
+  DistributedRows rows;
+  for (int q = 0; q < comm.size(); ++q) {
+    if (q < comm.rank()) rows.first += counts[size_t(q)];
+    rows.total += counts[size_t(q)];
+  }
+  Eigen::VectorXd number = Eigen::VectorXd::Constant(n, -1.0);
+  for (size_t r = 0; r < own.size(); ++r) number[own[r]] = double(rows.first + (long long)r);
+  st.exchange(number);
+  const int* outer = sys.A.outerIndexPtr();
+  const int* inner = sys.A.innerIndexPtr();
+  const double* value = sys.A.valuePtr();
+  const Index m = Index(own.size());
+  rows.outer.assign(1, 0);
+  rows.b.resize(m), rows.w.resize(m), rows.s.resize(m);
+  Eigen::VectorXd guess(m);
+  for (Index r = 0; r < m; ++r) {
+    const Index k = own[size_t(r)];
+    for (int q = outer[k]; q < outer[k + 1]; ++q) {
+      const double column = number[inner[q]];
+      SPH_CHECK(column >= 0, "decomposed run: the row of particle " << k << " reaches beyond this rank's copies (halo too shallow)");
+      rows.column.push_back((long long)column);
+      rows.value.push_back(value[q]);
+    }
+    rows.outer.push_back(int(rows.column.size()));
+    rows.b[r] = sys.b[k], rows.w[r] = sys.w[k], rows.s[r] = sys.rowSign[k] * sys.constraint;
+    guess[r] = x[k];
+  }
+  rows.c = sys.constraint != 0 ? 1.0 : 0.0;
+  const DistributedSolveResult result = solveDistributedPressure(comm, rows, guess, tolerance, maxIterations, restart);
+  for (Index r = 0; r < m; ++r) x[own[size_t(r)]] = guess[r];
+  return result;
+}
 
 // The pressure solve's controls (ppe) and the projection's theta.
 SPH_PARAMETERS(kSolverSection,
@@ -273,6 +325,7 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   // still tank's pressure came out twice the hydrostatic one).
   const Vec<D> gdt = dt * s_.bodyForce;
   const bool bodyForceAtWalls = gdt.squaredNorm() > 0 && !walls.empty();
+  st.exchange(us); // a decomposed run: the copies' u* from their owners (the wall extension reads the fluid's)
   if (bodyForceAtWalls)
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i)
@@ -281,6 +334,7 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   if (bodyForceAtWalls)
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) us.row(i) += gdt.transpose();
+  st.exchange(us); // ... and the copies' wall values
   // theta projection (step 5-6): the PPE makes w = u^n + theta (u^n+1 - u^n) divergence-free
   const double theta = st.fullProjection ? 1.0 : theta_;
   const Eigen::VectorXd div = theta == 1.0 ? divergence(grad, us) : divergence(grad, u + theta * (us - u));
@@ -300,7 +354,8 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
                                       const Vec<D> f = s_.bodyForce - im.wallAcceleration[k];
                                       return rho * f.dot(X.x(walls[k]) - mirror[k]);
                                     },
-                                    X.volume, SurfaceRows<D>(st.surface, grad));
+                                    X.volume, SurfaceRows<D>(st.surface, grad), [&](Index i) { return im.owns(i); },
+                                    [&](double v) { return st.sumOverRanks(v); });
   const Eigen::VectorXd& b = sys.b;
   const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.constraint};
   st.split("ppeAssembly");
@@ -324,10 +379,15 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   guess = gather(guess, im.order);
   if (!guess.allFinite()) guess.setZero(); // an overflowing extrapolation must not poison the solve
   Eigen::VectorXd pn = guess;
-  const double bNorm = b.norm();
+  const double bNorm = im.halo ? std::sqrt(st.sumOverRanks(b.squaredNorm())) : b.norm(); // (every rank takes one branch)
   if (!std::isfinite(bNorm)) { // a non-finite right-hand side (a blown-up predictor) is a failed solve, not a zero one
     info.ppeConverged = false;
     info.ppeResidual = bNorm;
+  } else if (im.halo) { // a decomposed run: one distributed system (hypre)
+    const auto r = solveAcrossRanks(st, sys, pn, tolerance_, maxIterations_, restart_);
+    info.ppeIterations = r.iterations;
+    info.ppeResidual = r.residual;
+    info.ppeConverged = r.converged || r.residual <= 10 * tolerance_;
   } else if (bNorm > 0) {
     auto solveOnce = [&](Eigen::VectorXd& x) {
       const BicgstabResult r = gmres_ ? gmres(Ac, b, x, *im.preconditioner, maxIterations_, tolerance_, restart_)
@@ -366,9 +426,12 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
     double meanP = 0;
     Index nf = 0;
     for (Index i = 0; i < n; ++i)
-      if (fluid[size_t(i)]) { meanP += pn[i]; ++nf; }
+      if (fluid[size_t(i)] && im.owns(i)) { meanP += pn[i]; ++nf; }
+    meanP = st.sumOverRanks(meanP);
+    nf = Index(st.sumOverRanks(double(nf)));
     pn.array() -= meanP / double(std::max<Index>(nf, 1));
   }
+  st.exchange(pn); // a decomposed run: the copies' pressure from their owners
   p = pn;
   // the two pressures swap their storage: these long-lived vectors are not reallocated at every step
   std::swap(im.lastPressure, im.pressureGuess);
@@ -399,6 +462,7 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   for (Index i = 0; i < n; ++i)
     if (fluid[size_t(i)]) X.position.row(i) += dt * (cn * u.row(i) + theta * us.row(i));
   u = us;
+  st.exchange(u); // a decomposed run: the copies' u^n+1 (shifting's Taylor correction reads it)
   st.divergence = div;
   st.pressureGradient = std::move(gp);
 }

@@ -21,7 +21,7 @@ public:
     }
     if (!sv.sameLaplacian) st.ownViscousLaplacian = sv.viscousLaplacian->build(st.cloud, st.neighbours);
     st.viscousLaplacian = sv.sameLaplacian ? &st.ppeLaplacian : &st.ownViscousLaplacian;
-    st.info.illConditionedRows = st.ppeLaplacian.stats.illConditioned;
+    st.info.illConditionedRows = Index(st.sumOverRanks(double(st.ppeLaplacian.stats.illConditioned))); // own rows only
     if (!st.ppeLaplacian.rowModel.empty()) { // which way of a composite PPE Laplacian built each row; -1: no row (walls)
       auto& m = st.cloud.scalar(kLaplacianModelField);
       for (Index i = 0; i < st.cloud.size(); ++i)

@@ -48,6 +48,7 @@ public:
       }
     };
     st.extendToWalls(st.cloud.vector("velocity"));
+    st.exchange(st.cloud.vector("velocity")); // a decomposed run: the copies' wall values from their owners' new ties
   }
 
 private:

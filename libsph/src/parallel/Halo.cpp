@@ -1,0 +1,100 @@
+// Halo<D> (see sph/parallel/Halo.hpp).
+#include "sph/parallel/Halo.hpp"
+#include "sph/parallel/CloudTransfer.hpp"
+
+#include <cmath>
+
+namespace sph {
+
+namespace {
+// Distance from x to the box [lo, hi], each periodic component taken to its nearest image.
+template <int D> double distanceToBox(const Vec<D>& x, const Vec<D>& lo, const Vec<D>& hi, const Box<D>& domain) {
+  double d2 = 0;
+  for (int d = 0; d < D; ++d) {
+    auto gap = [&](double v) { return std::max({lo[d] - v, 0.0, v - hi[d]}); };
+    double g = gap(x[d]);
+    if (domain.periodic[size_t(d)]) {
+      const double L = domain.hi[d] - domain.lo[d];
+      g = std::min({g, gap(x[d] - L), gap(x[d] + L)});
+    }
+    d2 += g * g;
+  }
+  return std::sqrt(d2);
+}
+} // namespace
+
+template <int D>
+Halo<D>::Halo(const Communicator& comm, const ParticleCloud<D>& own, const Box<D>& domain, double depth, ParticleCloud<D>& local)
+    : comm_(comm), owned_(own.size()) {
+  const int P = comm.size();
+  // every rank's box around its own particles (an empty rank: an inverted box, which nothing is near)
+  std::vector<double> boxes(static_cast<size_t>(P) * 2 * D);
+  {
+    std::vector<double> mine(2 * D);
+    for (int d = 0; d < D; ++d) {
+      mine[size_t(d)] = own.size() ? own.position.col(d).minCoeff() : 1e300;
+      mine[size_t(D + d)] = own.size() ? own.position.col(d).maxCoeff() : -1e300;
+    }
+    if (comm.distributed()) MPI_Allgather(mine.data(), 2 * D, MPI_DOUBLE, boxes.data(), 2 * D, MPI_DOUBLE, comm.comm());
+    else boxes = mine;
+  }
+  send_.assign(size_t(P), {});
+  for (int q = 0; q < P; ++q) {
+    if (q == comm.rank()) continue;
+    Vec<D> lo, hi;
+    for (int d = 0; d < D; ++d) lo[d] = boxes[size_t(q) * 2 * D + size_t(d)], hi[d] = boxes[size_t(q) * 2 * D + size_t(D + d)];
+    if (!(lo[0] <= hi[0])) continue;
+    for (Index i = 0; i < own.size(); ++i)
+      if (distanceToBox<D>(own.x(i), lo, hi, domain) <= depth) send_[size_t(q)].push_back(i);
+  }
+  ParticleCloud<D> copies = exchangeParticles(comm, own, send_, &received_);
+  copies_ = copies.size();
+  local = own;
+  local.append(copies);
+}
+
+template <int D> void Halo<D>::exchangeColumns(double* data, Index rows, int columns, const std::vector<Index>& where) const {
+  const int P = comm_.size();
+  SPH_CHECK(rows == owned_ + copies_, "halo exchange of a field of " << rows << " rows on " << owned_ + copies_ << " particles");
+  auto row = [&](Index i) { return where.empty() ? i : where[size_t(i)]; };
+  std::vector<int> sendCount(static_cast<size_t>(P)), sendDispl(static_cast<size_t>(P)), recvCount(static_cast<size_t>(P)), recvDispl(static_cast<size_t>(P));
+  std::vector<double> out, in(static_cast<size_t>(copies_) * size_t(columns));
+  for (int q = 0, at = 0, from = 0; q < P; ++q) {
+    sendCount[size_t(q)] = int(send_[size_t(q)].size()) * columns;
+    sendDispl[size_t(q)] = at;
+    at += sendCount[size_t(q)];
+    for (Index i : send_[size_t(q)])
+      for (int c = 0; c < columns; ++c) out.push_back(data[size_t(c) * size_t(rows) + size_t(row(i))]);
+    recvCount[size_t(q)] = int(received_[size_t(q)]) * columns;
+    recvDispl[size_t(q)] = from;
+    from += recvCount[size_t(q)];
+  }
+  if (!comm_.distributed()) return;
+  MPI_Alltoallv(out.data(), sendCount.data(), sendDispl.data(), MPI_DOUBLE, in.data(), recvCount.data(), recvDispl.data(),
+                MPI_DOUBLE, comm_.comm());
+  for (Index k = 0; k < copies_; ++k)
+    for (int c = 0; c < columns; ++c) data[size_t(c) * size_t(rows) + size_t(row(owned_ + k))] = in[size_t(k) * size_t(columns) + size_t(c)];
+}
+
+template <int D> void Halo<D>::exchange(Eigen::VectorXd& f, const std::vector<Index>& where) const {
+  exchangeColumns(f.data(), f.size(), 1, where);
+}
+template <int D> void Halo<D>::exchange(typename ParticleCloud<D>::VectorField& f, const std::vector<Index>& where) const {
+  exchangeColumns(f.data(), f.rows(), D, where); // column-major: column c starts at c * rows
+}
+
+template <int D> long long Halo<D>::bytesPerScalarExchange() const {
+  long long n = 0;
+  for (const auto& s : send_) n += (long long)s.size();
+  return n * (long long)sizeof(double);
+}
+template <int D> int Halo<D>::messages() const {
+  int m = 0;
+  for (const auto& s : send_) m += !s.empty();
+  return m;
+}
+
+template class Halo<2>;
+template class Halo<3>;
+
+} // namespace sph
