@@ -87,3 +87,17 @@ foreach(t stabilityTests stabilityLongTests)
     add_dependencies(${t} sphplugin_${id})
   endforeach()
 endforeach()
+
+# Decomposed runs (tests/mpi, label mpi): the parts of sph/parallel under mpirun -np 2 (one ctest entry; every rank
+# runs every case), and whole cases on 2 ranks against 1 (tests/mpi/test_ranks_agree.sh). CI runs as root, which
+# OpenMPI refuses without its two run-as-root variables; --oversubscribe lets ctest -j2 run two of them at once.
+find_program(SPH_MPIEXEC NAMES mpirun mpiexec REQUIRED)
+set(sph_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_WAIT_POLICY=passive;OMP_NUM_THREADS=1")
+add_executable(mpiTests ${CMAKE_CURRENT_SOURCE_DIR}/mpi/MpiTest.cpp)
+target_link_libraries(mpiTests PRIVATE libsph GTest::gtest)
+add_test(NAME mpiParts COMMAND ${SPH_MPIEXEC} --oversubscribe -np 2 $<TARGET_FILE:mpiTests>)
+set_tests_properties(mpiParts PROPERTIES LABELS mpi TIMEOUT 300 ENVIRONMENT "${sph_mpi_env}")
+sph_test(ranksAgreeTests LABEL mpi TIMEOUT 600 SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mpi/RanksAgreeTest.cpp)
+target_link_libraries(ranksAgreeTests PRIVATE ${VTK_LIBRARIES})
+target_compile_definitions(ranksAgreeTests PRIVATE SPH_MPIEXEC="${SPH_MPIEXEC}")
+add_dependencies(ranksAgreeTests sphRun)

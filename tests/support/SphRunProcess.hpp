@@ -51,9 +51,10 @@ struct RunResult {
 // A background sphRun: start() returns at once; finish() waits and collects the output.
 class SphRunProcess {
 public:
-  // pluginPath, when given, becomes SPH_PLUGIN_PATH; otherwise the variable is unset.
-  explicit SphRunProcess(std::string args, std::string pluginPath = "")
-      : args_(std::move(args)), pluginPath_(std::move(pluginPath)) {}
+  // pluginPath, when given, becomes SPH_PLUGIN_PATH; otherwise the variable is unset. launcher, when given, starts
+  // sphRun (e.g. "mpirun -np 2").
+  explicit SphRunProcess(std::string args, std::string pluginPath = "", std::string launcher = "")
+      : args_(std::move(args)), pluginPath_(std::move(pluginPath)), launcher_(std::move(launcher)) {}
   void start() {
     static int counter = 0;
     const fs::path dir = kBin / "test-tmp" / "sphRunOutput";
@@ -65,7 +66,7 @@ public:
     if (pid_ == 0) {
       if (pluginPath_.empty()) ::unsetenv("SPH_PLUGIN_PATH");
       else ::setenv("SPH_PLUGIN_PATH", pluginPath_.c_str(), 1);
-      const std::string cmd = "exec '" + kSphRun.string() + "' " + args_ + " >'" + out_.string() + "' 2>'" + err_.string() + "'";
+      const std::string cmd = "exec " + launcher_ + " '" + kSphRun.string() + "' " + args_ + " >'" + out_.string() + "' 2>'" + err_.string() + "'";
       ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
       ::_exit(127);
     }
@@ -94,7 +95,7 @@ public:
   }
 
 private:
-  std::string args_, pluginPath_;
+  std::string args_, pluginPath_, launcher_;
   fs::path out_, err_;
   pid_t pid_ = -1;
   bool exited_ = false;

@@ -1,0 +1,237 @@
+// Tests of the parts of a decomposed run (sph/parallel), run by ctest under `mpirun -np 2` (label mpi). Every rank
+// runs every test; a failure on any rank fails the run.
+#include "sph/neighbours/NeighbourList.hpp"
+#include "sph/parallel/CloudTransfer.hpp"
+#include "sph/parallel/DistributedPressureSolve.hpp"
+#include "sph/parallel/Halo.hpp"
+#include "sph/parallel/Partition.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseLU>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+using namespace sph;
+
+namespace {
+
+// The same jittered n x n lattice on [0, 1)^2 on every rank, with a field f = globalIndex and a vector field.
+ParticleCloud<2> lattice(int n, double jitter, unsigned seed = 7) {
+  ParticleCloud<2> c(Index(n) * n);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-jitter, jitter);
+  const double dx = 1.0 / n;
+  auto& gi = c.scalar("globalIndex");
+  auto& v = c.vector("velocity");
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Index k = Index(j) * n + i;
+      c.setX(k, Vec<2>((i + 0.5 + u(rng)) * dx, (j + 0.5 + u(rng)) * dx));
+      c.volume[k] = dx * dx;
+      gi[k] = double(k);
+      v.row(k) << std::sin(double(k)), std::cos(double(k));
+    }
+  return c;
+}
+
+// This rank's share: the particles [r N / P, (r + 1) N / P), then balanced by RCB.
+ParticleCloud<2> share(const Communicator& comm, const ParticleCloud<2>& all) {
+  std::vector<Index> mine;
+  for (Index i = all.size() * comm.rank() / comm.size(); i < all.size() * (comm.rank() + 1) / comm.size(); ++i) mine.push_back(i);
+  return selectParticles(all, mine);
+}
+
+Box<2> periodicBox() {
+  Box<2> b;
+  b.periodic = {true, true};
+  return b;
+}
+
+// Every particle is on exactly one rank, with the fields it started with.
+void expectEveryParticleOnceWithItsFields(const Communicator& comm, const ParticleCloud<2>& own, const ParticleCloud<2>& all) {
+  const ParticleCloud<2> gathered = gatherParticles(comm, own);
+  if (!comm.root()) return;
+  ASSERT_EQ(gathered.size(), all.size());
+  std::set<Index> seen;
+  for (Index k = 0; k < gathered.size(); ++k) {
+    const Index i = Index(gathered.scalar("globalIndex")[k]);
+    EXPECT_TRUE(seen.insert(i).second) << "particle " << i << " twice";
+    EXPECT_EQ(gathered.vector("velocity").row(k), all.vector("velocity").row(i)) << "particle " << i;
+    EXPECT_EQ(gathered.volume[k], all.volume[i]);
+  }
+}
+
+} // namespace
+
+TEST(Partition, BalanceAndRebalancePreserveEveryParticleAndField) {
+  const Communicator comm = Communicator::world();
+  ASSERT_EQ(comm.size(), 2) << "run under mpirun -np 2";
+  const ParticleCloud<2> all = lattice(40, 0.2);
+  ParticleCloud<2> own = share(comm, all);
+  // a lopsided start: rank 0 holds everything
+  if (comm.rank() == 1) own = selectParticles(own, {});
+  else own = all;
+  EXPECT_GT(Partition<2>(comm).imbalance(own.size()), 1.9);
+  Partition<2> partition(comm);
+  partition.balance(own);
+  EXPECT_LT(partition.imbalance(own.size()), 1.03); // RCB by count, IMBALANCE_TOL 1.02
+  expectEveryParticleOnceWithItsFields(comm, own, all);
+  partition.balance(own); // again: nothing lost, nothing doubled
+  expectEveryParticleOnceWithItsFields(comm, own, all);
+}
+
+TEST(Partition, MigrationAcrossARankBoundaryInAPeriodicFlow) {
+  const Communicator comm = Communicator::world();
+  const ParticleCloud<2> all = lattice(30, 0.2);
+  ParticleCloud<2> own = share(comm, all);
+  Partition<2> partition(comm);
+  partition.balance(own);
+  const ParticleCloud<2> before = gatherParticles(comm, own);
+  // a uniform flow along x, wrapped: half a box over 10 steps, so about half the particles change rank
+  Index moved = 0;
+  for (int step = 0; step < 10; ++step) {
+    for (Index i = 0; i < own.size(); ++i) {
+      double& x = own.position(i, 0);
+      x += 0.05;
+      if (x >= 1) x -= 1;
+    }
+    moved += Index(comm.sum((long long)partition.migrate(own)));
+  }
+  EXPECT_GT(moved, 300);
+  // every particle is where Zoltan's cuts put it: a second migration moves nothing
+  EXPECT_EQ(comm.sum((long long)partition.migrate(own)), 0);
+  const ParticleCloud<2> after = gatherParticles(comm, own);
+  if (comm.root()) {
+    ASSERT_EQ(after.size(), all.size());
+    std::vector<double> x(static_cast<size_t>(all.size()), -1.0);
+    for (Index k = 0; k < after.size(); ++k) x[size_t(after.scalar("globalIndex")[k])] = after.position(k, 0);
+    for (Index k = 0; k < before.size(); ++k) {
+      const Index i = Index(before.scalar("globalIndex")[k]);
+      const double expected = std::fmod(before.position(k, 0) + 0.5, 1.0);
+      EXPECT_NEAR(std::min(std::abs(x[size_t(i)] - expected), 1 - std::abs(x[size_t(i)] - expected)), 0.0, 1e-12) << i;
+    }
+  }
+}
+
+// Every own particle's neighbourhood on its rank is its neighbourhood in the whole cloud (periodic), when the halo
+// is one support radius deep; a shallower halo (the negative control) leaves some incomplete.
+TEST(Halo, CopiesCompleteEveryOwnNeighbourhood) {
+  const Communicator comm = Communicator::world();
+  const ParticleCloud<2> all = lattice(40, 0.3);
+  ParticleCloud<2> own = share(comm, all);
+  Partition<2> partition(comm);
+  partition.balance(own);
+  const Box<2> box = periodicBox();
+  NeighbourSettings ns;
+  ns.h = 1.3 / 40;
+  const double radius = 2 * ns.h; // Wendland C2
+  const NeighbourList<2> global = buildNeighbourList(all, box, ns);
+  auto incomplete = [&](double depth) {
+    ParticleCloud<2> local;
+    const Halo<2> halo(comm, own, box, depth, local);
+    const NeighbourList<2> nl = buildNeighbourList(local, box, ns);
+    const auto& gi = local.scalar("globalIndex");
+    long long bad = 0;
+    for (Index i = 0; i < halo.owned(); ++i) {
+      std::set<Index> mine, whole;
+      for (Index q = nl.begin(i); q < nl.end(i); ++q) mine.insert(Index(gi[nl.neighbour[size_t(q)]]));
+      const Index g = Index(gi[i]);
+      for (Index q = global.begin(g); q < global.end(g); ++q) whole.insert(global.neighbour[size_t(q)]);
+      bad += mine != whole;
+    }
+    return comm.sum(bad);
+  };
+  EXPECT_EQ(incomplete(radius), 0);
+  EXPECT_GT(incomplete(0.5 * radius), 0); // negative control
+}
+
+TEST(Halo, ExchangeGivesTheCopiesTheirOwnersValues) {
+  const Communicator comm = Communicator::world();
+  const ParticleCloud<2> all = lattice(30, 0.2);
+  ParticleCloud<2> own = share(comm, all);
+  Partition<2> partition(comm);
+  partition.balance(own);
+  ParticleCloud<2> local;
+  const Halo<2> halo(comm, own, periodicBox(), 0.1, local);
+  ASSERT_GT(comm.sum((long long)halo.copies()), 0);
+  // a field the owners set and the copies do not have yet, in a permuted order (as a step in cell order holds it)
+  const Index n = local.size();
+  std::vector<Index> where(static_cast<size_t>(n));
+  for (Index i = 0; i < n; ++i) where[size_t(i)] = n - 1 - i;
+  Eigen::VectorXd f = Eigen::VectorXd::Constant(n, -1.0);
+  ParticleCloud<2>::VectorField v = ParticleCloud<2>::VectorField::Constant(n, 2, -1.0);
+  const auto& gi = local.scalar("globalIndex");
+  for (Index i = 0; i < halo.owned(); ++i) f[where[size_t(i)]] = 3 * gi[i], v.row(where[size_t(i)]) << gi[i], -gi[i];
+  halo.exchange(f, where);
+  halo.exchange(v, where);
+  for (Index i = 0; i < n; ++i) {
+    EXPECT_EQ(f[where[size_t(i)]], 3 * gi[i]) << i;
+    EXPECT_EQ(v(where[size_t(i)], 1), -gi[i]) << i;
+  }
+}
+
+// The 5-point Laplacian of an m x m periodic grid (rows sum to zero: singular) with the zero-mean rank-one term,
+// solved by hypre over the ranks, against Eigen's sparse LU of the whole system on one rank.
+TEST(DistributedPressureSolve, MatchesTheWholeSystemSolvedOnOneRank) {
+  const Communicator comm = Communicator::world();
+  const int m = 40;
+  const long long N = (long long)m * m;
+  auto id = [&](int i, int j) { return (long long)((j + m) % m) * m + (i + m) % m; };
+  Eigen::VectorXd b(N), w = Eigen::VectorXd::Constant(N, 1.0 / double(N)), s = Eigen::VectorXd::Constant(N, 4.0);
+  for (long long k = 0; k < N; ++k) b[k] = std::sin(0.3 * double(k)) + 0.1;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i) {
+      // a non-symmetric row, as the PPE's are: an upwind-like skew added to the Laplacian
+      t.emplace_back(id(i, j), id(i, j), 4.0);
+      t.emplace_back(id(i, j), id(i + 1, j), -1.2);
+      t.emplace_back(id(i, j), id(i - 1, j), -0.8);
+      t.emplace_back(id(i, j), id(i, j + 1), -1.0);
+      t.emplace_back(id(i, j), id(i, j - 1), -1.0);
+    }
+  Eigen::SparseMatrix<double> A(N, N);
+  A.setFromTriplets(t.begin(), t.end());
+  const Eigen::MatrixXd whole = Eigen::MatrixXd(A) + s * w.transpose();
+  const Eigen::VectorXd exact = whole.partialPivLu().solve(b);
+  DistributedRows rows;
+  rows.total = N;
+  rows.first = N * comm.rank() / comm.size();
+  const long long last = N * (comm.rank() + 1) / comm.size();
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> R(A);
+  rows.outer.assign(1, 0);
+  for (long long k = rows.first; k < last; ++k) {
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(R, Index(k)); it; ++it)
+      rows.column.push_back(it.col()), rows.value.push_back(it.value());
+    rows.outer.push_back(int(rows.column.size()));
+  }
+  rows.b = b.segment(rows.first, last - rows.first);
+  rows.w = w.segment(rows.first, last - rows.first);
+  rows.s = s.segment(rows.first, last - rows.first);
+  rows.c = 1.0;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(last - rows.first);
+  const DistributedSolveResult r = solveDistributedPressure(comm, rows, x, 1e-10, 500, 30);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.residual, 1e-10);
+  EXPECT_LT(r.iterations, 60);
+  const double error = comm.max((x - exact.segment(rows.first, last - rows.first)).cwiseAbs().maxCoeff());
+  EXPECT_LT(error, 1e-7 * exact.cwiseAbs().maxCoeff()) << "iterations " << r.iterations;
+  // without the rank-one term the singular system has no unique solution: a different x (negative control)
+  rows.c = 0.0;
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(last - rows.first);
+  solveDistributedPressure(comm, rows, y, 1e-10, 500, 30);
+  EXPECT_GT(comm.max((y - exact.segment(rows.first, last - rows.first)).cwiseAbs().maxCoeff()), 1e-6);
+}
+
+int main(int argc, char** argv) {
+  Communicator::initialise();
+  ::testing::InitGoogleTest(&argc, argv);
+  const Communicator comm = Communicator::world();
+  if (!comm.root()) ::testing::UnitTest::GetInstance()->listeners().Release(::testing::UnitTest::GetInstance()->listeners().default_result_printer());
+  const int failed = RUN_ALL_TESTS();
+  int any = 0;
+  MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_LOR, comm.comm());
+  return any ? 1 : 0;
+}

@@ -1,0 +1,155 @@
+// Whole cases on 2 ranks (mpirun -np 2 sphRun) against 1 rank (sphRun), particle by particle at the last output
+// (the output is in the case's order on any number of ranks), and restarts across rank counts (a checkpoint holds
+// the whole cloud). The two runs solve the same equations; their pressures differ by what the two solvers leave
+// of the PPE's residual (hypre GMRES + BoomerAMG on 2 ranks, libsph's GMRES + ilu0 on 1), so the bound follows
+// from ppe.tolerance: measured at t = 1 in the Re = 100 cavity, 2.9e-5 of max |u| at 1e-6 and 1.1e-8 at 1e-10.
+#include "../support/CaseCopy.hpp"
+#include "../support/SphRunProcess.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include <algorithm>
+#include <cmath>
+#include <regex>
+
+using namespace sph::test;
+
+namespace {
+
+RunResult run(const fs::path& dir, int ranks, const std::string& extra) {
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const std::string args = "-case '" + dir.string() + "' -threads 1 --no-progress " + extra;
+  SphRunProcess p(args, "", ranks > 1 ? std::string(SPH_MPIEXEC) + " --oversubscribe -np " + std::to_string(ranks) : "");
+  p.start();
+  return p.finish();
+}
+
+// The last output of a run: positions, velocity and pressure, and its time.
+struct Output {
+  double time = -1;
+  std::vector<double> x, u, p;
+};
+Output lastOutput(const fs::path& dir) {
+  Output o;
+  std::string pvd;
+  for (const auto& e : fs::directory_iterator(dir / "VTK"))
+    if (e.path().extension() == ".pvd") pvd = readText(e.path());
+  std::string file;
+  const std::regex entry(R"re(timestep="([^"]+)"[^>]*file="([^"]+)")re");
+  for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), entry); it != std::sregex_iterator(); ++it)
+    if (std::stod((*it)[1]) > o.time) o.time = std::stod((*it)[1]), file = (*it)[2];
+  auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+  reader->SetFileName((dir / "VTK" / file).string().c_str());
+  reader->Update();
+  vtkPolyData* d = reader->GetOutput();
+  for (vtkIdType i = 0; i < d->GetNumberOfPoints(); ++i) {
+    double q[3];
+    d->GetPoint(i, q);
+    o.x.insert(o.x.end(), q, q + 3);
+    const double* v = d->GetPointData()->GetArray("velocity")->GetTuple3(i);
+    o.u.insert(o.u.end(), v, v + 3);
+    o.p.push_back(d->GetPointData()->GetArray("pressure")->GetTuple1(i));
+  }
+  return o;
+}
+
+// Largest differences: velocity over max |u|, pressure over its range, position over dx.
+struct Difference {
+  double velocity = 0, pressure = 0, position = 0;
+};
+Difference difference(const Output& a, const Output& b, double dx) {
+  EXPECT_NEAR(a.time, b.time, 1e-12);
+  EXPECT_EQ(a.p.size(), b.p.size());
+  Difference d;
+  double umax = 0, pmin = 1e300, pmax = -1e300;
+  for (size_t i = 0; i < std::min(a.u.size(), b.u.size()); ++i) {
+    d.velocity = std::max(d.velocity, std::abs(a.u[i] - b.u[i]));
+    d.position = std::max(d.position, std::abs(a.x[i] - b.x[i]));
+    umax = std::max(umax, std::abs(a.u[i]));
+  }
+  for (size_t i = 0; i < std::min(a.p.size(), b.p.size()); ++i) {
+    d.pressure = std::max(d.pressure, std::abs(a.p[i] - b.p[i]));
+    pmin = std::min(pmin, a.p[i]), pmax = std::max(pmax, a.p[i]);
+  }
+  d.velocity /= umax, d.pressure /= pmax - pmin, d.position /= dx;
+  std::cout << "differences: velocity " << d.velocity << " of max |u|, pressure " << d.pressure << " of its range, position "
+            << d.position << " dx\n";
+  return d;
+}
+
+// A copy of a shipped case with its PPE tolerance set (its solver.yaml's `tolerance:` line).
+fs::path caseWithTolerance(const std::string& name, const std::string& dest, const std::string& from, const std::string& to) {
+  const fs::path d = caseCopy(name, "test-tmp/RanksAgree/" + dest);
+  EXPECT_TRUE(replaceOnce(d / "system/solver.yaml", from, to)) << name << ": its tolerance line changed";
+  return d;
+}
+
+} // namespace
+
+// Periodic, no walls: 48 steps at ppe.tolerance 1e-8 (measured: velocity 7.3e-7, pressure 5.8e-7, position
+// 2.8e-5 dx). Negative control: one rank at tolerance 1e-4 differs from one rank at 1e-8 beyond the bound.
+TEST(RanksAgree, TaylorGreenOnTwoRanks) {
+  const fs::path one = caseWithTolerance("taylorGreen", "tg1", "tolerance: 1.0e-8", "tolerance: 1.0e-8");
+  const fs::path two = caseWithTolerance("taylorGreen", "tg2", "tolerance: 1.0e-8", "tolerance: 1.0e-8");
+  const fs::path loose = caseWithTolerance("taylorGreen", "tgLoose", "tolerance: 1.0e-8", "tolerance: 1.0e-4");
+  for (const auto& [dir, ranks] : {std::pair{one, 1}, {two, 2}, {loose, 1}}) {
+    const RunResult r = run(dir, ranks, "-endTime 0.1");
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    if (ranks == 2) EXPECT_TRUE(contains(r.out, "decomposed over 2 ranks")) << r.out;
+  }
+  const Difference d = difference(lastOutput(one), lastOutput(two), 0.01);
+  EXPECT_LT(d.velocity, 1e-5);
+  EXPECT_LT(d.pressure, 1e-5);
+  EXPECT_LT(d.position, 3e-4);
+  const Difference control = difference(lastOutput(one), lastOutput(loose), 0.01);
+  EXPECT_GT(std::max(control.velocity, control.pressure), 1e-5);
+}
+
+// Walls and a lid crossing the rank boundary: to t = 1 at ppe.tolerance 1e-10 (measured 1.1e-8 of max |u|).
+TEST(RanksAgree, CavityRe100OnTwoRanks) {
+  const fs::path one = caseWithTolerance("lidDrivenCavityRe100", "c1", "tolerance: 1.0e-6", "tolerance: 1.0e-10");
+  const fs::path two = caseWithTolerance("lidDrivenCavityRe100", "c2", "tolerance: 1.0e-6", "tolerance: 1.0e-10");
+  for (const auto& [dir, ranks] : {std::pair{one, 1}, {two, 2}}) {
+    const RunResult r = run(dir, ranks, "-endTime 1");
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  }
+  const Difference d = difference(lastOutput(one), lastOutput(two), 0.02);
+  EXPECT_LT(d.velocity, 1e-6);
+  EXPECT_LT(d.pressure, 1e-6);
+  EXPECT_LT(d.position, 1e-5);
+}
+
+// A checkpoint of one rank continued on two, and one of two continued on one, against the run without a stop.
+TEST(RanksAgree, RestartAcrossRankCounts) {
+  const fs::path whole = caseWithTolerance("lidDrivenCavityRe100", "whole", "tolerance: 1.0e-6", "tolerance: 1.0e-10");
+  ASSERT_EQ(run(whole, 1, "-endTime 1").exitCode, 0);
+  for (const auto& [first, then] : {std::pair{1, 2}, {2, 1}}) {
+    const fs::path d = caseWithTolerance("lidDrivenCavityRe100", "restart" + std::to_string(first) + std::to_string(then),
+                                         "tolerance: 1.0e-6", "tolerance: 1.0e-10");
+    const RunResult a = run(d, first, "-endTime 0.5");
+    ASSERT_EQ(a.exitCode, 0) << a.out << a.err;
+    const RunResult b = run(d, then, "-endTime 1 --restart");
+    ASSERT_EQ(b.exitCode, 0) << b.out << b.err;
+    EXPECT_TRUE(contains(b.out, "restart: from")) << b.out;
+    const Difference diff = difference(lastOutput(whole), lastOutput(d), 0.02);
+    EXPECT_LT(diff.velocity, 1e-6) << first << " then " << then << " ranks";
+    EXPECT_LT(diff.pressure, 1e-6);
+    EXPECT_LT(diff.position, 1e-5);
+  }
+}
+
+// What a decomposed run cannot do yet is refused with its file and key.
+TEST(RanksAgree, FreeSurfaceOnTwoRanksIsRefused) {
+  const fs::path d = caseCopy("hydrostaticTank", "test-tmp/RanksAgree/tank");
+  const RunResult r = run(d, 2, "-endTime 0.01");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_TRUE(contains(r.err, "system/solver.yaml: freeSurface.enabled: a free surface does not run on 2 ranks yet")) << r.err;
+}
