@@ -1,5 +1,6 @@
 // DecomposedSolver<D> (see sph/app/DecomposedSolver.hpp).
 #include "sph/app/DecomposedSolver.hpp"
+#include "sph/core/Names.hpp"
 #include "sph/kernels/Kernels.hpp"
 #include "sph/parallel/CloudTransfer.hpp"
 #include "sph/parallel/Halo.hpp"
@@ -80,6 +81,7 @@ template <int D> StepInfo DecomposedSolver<D>::step() {
     solver.setCarriedState(carried);
   }
   StepInfo info = solver.step();
+  bytes_ += halo.bytesSent(), messages_ += halo.messagesSent(), ++steps_;
   const CarriedState after = solver.carriedState();
   time_ = after.time, step_ = after.step, lastDt_ = after.lastDt;
   local.scalar(kGuess) = after.pressureGuess;
@@ -110,6 +112,19 @@ template <int D> StepInfo DecomposedSolver<D>::step() {
   if (partition_.imbalance(own_.size()) > imbalance_) partition_.balance(own_);
   else partition_.migrate(own_);
   return info;
+}
+
+template <int D> std::vector<std::string> DecomposedSolver<D>::trafficSummary() const {
+  const auto own = comm_.allGather((long long)own_.size()), copies = comm_.allGather((long long)lastCopies_);
+  const auto bytes = comm_.allGather(bytes_), messages = comm_.allGather(messages_);
+  std::vector<std::string> lines;
+  const double steps = double(std::max<long long>(steps_, 1));
+  for (int r = 0; r < comm_.size(); ++r)
+    lines.push_back("rank " + std::to_string(r) + ": " + std::to_string(own[size_t(r)]) + " particles, " +
+                    std::to_string(copies[size_t(r)]) + " copies; per step " + formatNumber(double(bytes[size_t(r)]) / steps) +
+                    " bytes in " + formatNumber(double(messages[size_t(r)]) / steps) + " messages (halo and exchanges)");
+  lines.push_back(std::to_string(partition_.balances()) + " cuts of the regions (decomposition.imbalance " + formatNumber(imbalance_) + ")");
+  return lines;
 }
 
 template <int D> void DecomposedSolver<D>::gather(ParticleCloud<D>& global) const {

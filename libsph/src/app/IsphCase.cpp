@@ -428,6 +428,8 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
 
   const StepTimings& total = st.total;
   const double wall = wallSeconds();
+  std::vector<std::string> traffic; // (collective)
+  if constexpr (decomposed) traffic = solver.trafficSummary();
   if (!root) return;
   {
     std::ofstream t(c.path("postProcessing/timings.csv")); // one row per step module, as the log lists them
@@ -440,6 +442,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   for (const auto& [name, seconds] : total.parts) log << " " << name << " " << seconds << ",";
   log << " output/setup " << wall - total.total() << "\n";
   log << "isph: neighbour searches: " << neighbourSearches << " in " << stepsRun << " steps\n";
+  for (const auto& line : traffic) log << "isph: " << line << "\n";
 
   auto dev = sampler.compare(cloud, Uref > 0 ? Uref : 1.0);
   for (const auto& cmp : c.sample.analytic) dev.push_back(compareWithExact<D>(cmp, cloud, isFluid, solver.time(), Uref > 0 ? Uref : 1.0));

@@ -48,6 +48,7 @@ Halo<D>::Halo(const Communicator& comm, const ParticleCloud<D>& own, const Box<D
       if (distanceToBox<D>(own.x(i), lo, hi, domain) <= depth) send_[size_t(q)].push_back(i);
   }
   ParticleCloud<D> copies = exchangeParticles(comm, own, send_, &received_);
+  count(D + 2 + int(own.scalars.size()) + D * int(own.vectors.size())); // (a particle's row, CloudTransfer.hpp)
   copies_ = copies.size();
   local = own;
   local.append(copies);
@@ -70,6 +71,7 @@ template <int D> void Halo<D>::exchangeColumns(double* data, Index rows, int col
     from += recvCount[size_t(q)];
   }
   if (!comm_.distributed()) return;
+  count(columns);
   MPI_Alltoallv(out.data(), sendCount.data(), sendDispl.data(), MPI_DOUBLE, in.data(), recvCount.data(), recvDispl.data(),
                 MPI_DOUBLE, comm_.comm());
   for (Index k = 0; k < copies_; ++k)
@@ -83,15 +85,9 @@ template <int D> void Halo<D>::exchange(typename ParticleCloud<D>::VectorField& 
   exchangeColumns(f.data(), f.rows(), D, where); // column-major: column c starts at c * rows
 }
 
-template <int D> long long Halo<D>::bytesPerScalarExchange() const {
-  long long n = 0;
-  for (const auto& s : send_) n += (long long)s.size();
-  return n * (long long)sizeof(double);
-}
-template <int D> int Halo<D>::messages() const {
-  int m = 0;
-  for (const auto& s : send_) m += !s.empty();
-  return m;
+template <int D> void Halo<D>::count(int columns) const {
+  for (const auto& list : send_)
+    if (!list.empty()) bytesSent_ += (long long)list.size() * columns * (long long)sizeof(double), ++messagesSent_;
 }
 
 template class Halo<2>;

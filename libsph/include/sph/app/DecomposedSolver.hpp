@@ -52,10 +52,9 @@ public:
   void setCarriedState(const CarriedState& state);
   bool preconditionerRebuildDue() const { return true; } // the distributed solve sets its preconditioner up every step
   double haloDepth() const { return depth_; }
-  // This rank's own particles and copies in the last step, and its rebalances so far.
-  Index ownParticles() const { return own_.size(); }
-  Index lastCopies() const { return lastCopies_; }
-  int balances() const { return partition_.balances(); }
+  // Collective: per rank, its particles and copies in the last step and the mean bytes and messages it sent per
+  // step; and the regions' cuts so far (one line each, for the log).
+  std::vector<std::string> trafficSummary() const;
 
 private:
   const Registry& registry_;
@@ -71,6 +70,7 @@ private:
   double depth_ = 0, time_ = 0, lastDt_ = 0, imbalance_ = 1.1;
   long step_ = 0;
   Index lastCopies_ = 0;
+  long long bytes_ = 0, messages_ = 0, steps_ = 0; // sent by this rank in the steps of this process
 };
 
 } // namespace sph

@@ -29,9 +29,10 @@ public:
   // (a step in cell order passes its inverse order; empty: row i).
   void exchange(Eigen::VectorXd& f, const std::vector<Index>& where = {}) const;
   void exchange(typename ParticleCloud<D>::VectorField& f, const std::vector<Index>& where = {}) const;
-  // Traffic of one exchange of a scalar field: bytes sent and messages (peers with a non-empty list).
-  long long bytesPerScalarExchange() const;
-  int messages() const;
+  // What this rank has sent since the halo was built (the copies themselves, then every exchange): bytes and
+  // messages (one per peer with a non-empty list and exchange).
+  long long bytesSent() const { return bytesSent_; }
+  long long messagesSent() const { return messagesSent_; }
 
 private:
   void exchangeColumns(double* data, Index rows, int columns, const std::vector<Index>& where) const;
@@ -39,6 +40,8 @@ private:
   Index owned_ = 0, copies_ = 0;
   std::vector<std::vector<Index>> send_; // per rank: own particles it holds copies of
   std::vector<Index> received_;          // per rank: copies it sent here (contiguous after the own particles)
+  void count(int columns) const;
+  mutable long long bytesSent_ = 0, messagesSent_ = 0;
 };
 
 } // namespace sph
