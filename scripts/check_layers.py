@@ -13,7 +13,8 @@ import re
 import sys
 
 # Each layer and the layers below it that it may include. Layers: core (types, errors), kernels, neighbours,
-# operators (stencils), plugin (the model registry), boundary (boundary-condition models), linalg (Krylov solvers,
+# operators (stencils), plugin (the model registry), boundary (boundary-condition models), parallel (MPI ranks:
+# the communicator, regions, halo, the distributed pressure solve), linalg (Krylov solvers,
 # preconditioners), formats (file formats: YAML schema, VTK, particle files, checkpoints), verify (accuracy
 # studies), solver (the ISPH step), case (the case description and its geometry), app (the applications: the run
 # drivers, probes).
@@ -24,8 +25,8 @@ BELOW = {
     "operators": {"core", "kernels", "neighbours"},
     "plugin": {"core", "kernels", "neighbours", "operators"},
     "boundary": {"core"},
-    "linalg": {"core"},
     "parallel": {"core"},
+    "linalg": {"core", "parallel"},
     "formats": {"core"},
     "verify": {"core", "kernels", "neighbours", "operators", "plugin"},
     "solver": {"core", "kernels", "neighbours", "operators", "plugin", "boundary", "linalg", "parallel"},

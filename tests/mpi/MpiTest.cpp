@@ -44,6 +44,13 @@ ParticleCloud<2> share(const Communicator& comm, const ParticleCloud<2>& all) {
   return selectParticles(all, mine);
 }
 
+// ... and its region's particles after a first RCB cut.
+ParticleCloud<2> balancedShare(const Communicator& comm, const ParticleCloud<2>& all, Partition<2>& partition) {
+  ParticleCloud<2> own = share(comm, all);
+  partition.balance(own);
+  return own;
+}
+
 Box<2> periodicBox() {
   Box<2> b;
   b.periodic = {true, true};
@@ -86,9 +93,8 @@ TEST(Partition, BalanceAndRebalancePreserveEveryParticleAndField) {
 TEST(Partition, MigrationAcrossARankBoundaryInAPeriodicFlow) {
   const Communicator comm = Communicator::world();
   const ParticleCloud<2> all = lattice(30, 0.2);
-  ParticleCloud<2> own = share(comm, all);
   Partition<2> partition(comm);
-  partition.balance(own);
+  ParticleCloud<2> own = balancedShare(comm, all, partition);
   const ParticleCloud<2> before = gatherParticles(comm, own);
   // a uniform flow along x, wrapped: half a box over 10 steps, so about half the particles change rank
   Index moved = 0;
@@ -121,9 +127,8 @@ TEST(Partition, MigrationAcrossARankBoundaryInAPeriodicFlow) {
 TEST(Halo, CopiesCompleteEveryOwnNeighbourhood) {
   const Communicator comm = Communicator::world();
   const ParticleCloud<2> all = lattice(40, 0.3);
-  ParticleCloud<2> own = share(comm, all);
   Partition<2> partition(comm);
-  partition.balance(own);
+  ParticleCloud<2> own = balancedShare(comm, all, partition);
   const Box<2> box = periodicBox();
   NeighbourSettings ns;
   ns.h = 1.3 / 40;
@@ -151,9 +156,8 @@ TEST(Halo, CopiesCompleteEveryOwnNeighbourhood) {
 TEST(Halo, ExchangeGivesTheCopiesTheirOwnersValues) {
   const Communicator comm = Communicator::world();
   const ParticleCloud<2> all = lattice(30, 0.2);
-  ParticleCloud<2> own = share(comm, all);
   Partition<2> partition(comm);
-  partition.balance(own);
+  ParticleCloud<2> own = balancedShare(comm, all, partition);
   ParticleCloud<2> local;
   const Halo<2> halo(comm, own, periodicBox(), 0.1, local);
   ASSERT_GT(comm.sum((long long)halo.copies()), 0);

@@ -8,6 +8,7 @@
 #include "sph/linalg/PressurePreconditioner.hpp"
 #include "sph/core/Error.hpp"
 #include "sph/linalg/ParallelVCycle.hpp"
+#include "sph/parallel/Communicator.hpp"
 
 #include <HYPRE.h>
 #include <HYPRE_parcsr_ls.h>
@@ -25,17 +26,7 @@ namespace {
 void ensureMpiAndHypre() {
   static std::once_flag once;
   std::call_once(once, [] {
-    int initialised = 0;
-    MPI_Initialized(&initialised);
-    if (!initialised) {
-      int provided = 0;
-      MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
-      std::atexit([] {
-        int finalised = 0;
-        MPI_Finalized(&finalised);
-        if (!finalised) MPI_Finalize();
-      });
-    }
+    Communicator::initialise();
     HYPRE_Init();
   });
 }
