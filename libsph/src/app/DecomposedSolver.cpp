@@ -29,15 +29,11 @@ DecomposedSolver<D>::DecomposedSolver(const Registry& reg, IsphSettings<D> s, Pa
                                       BoundaryFactory boundaries, const Communicator& comm)
     : registry_(reg), s_(std::move(s)), boundaries_(std::move(boundaries)), comm_(comm), partition_(comm) {
   imbalance_ = s_.parameters.number("decomposition.imbalance");
-  probeCloud_ = global;
-  probe_ = std::make_unique<IsphSolver<D>>(reg, s_, probeCloud_, boundaries_(probeCloud_));
-  isFluid_ = probe_->isFluid();
-  for (const auto& [name, f] : probeCloud_.scalars) global.scalar(name) = f;
-  for (const auto& [name, f] : probeCloud_.vectors) global.vector(name) = f;
-  modules_ = probe_->activeModules();
-  for (auto& m : modules_)
-    if (m.rfind("ppe(", 0) == 0) m = "ppe(hypre GMRES(" + std::to_string(s_.parameters.integer("ppe.restart")) + ")+BoomerAMG, " +
-                                     std::to_string(comm.size()) + " ranks), projection";
+  {
+    const Boundaries<D> b = boundaries_(global);
+    isFluid_.resize(b.modelOf.size());
+    for (size_t i = 0; i < isFluid_.size(); ++i) isFluid_[i] = b.modelOf[i] < 0;
+  }
   // the halo depth (see the header)
   const double h = s_.hOverDx * s_.dx;
   const double R = withKernel(s_.kernel, [&](auto tag) { return KernelEval<decltype(tag), D>(h).radius(); });
@@ -57,65 +53,77 @@ DecomposedSolver<D>::DecomposedSolver(const Registry& reg, IsphSettings<D> s, Pa
   for (size_t k = 0; k < mine.size(); ++k) gi[Index(k)] = double(mine[k]);
   own_.scalar(kGuess);
   own_.scalar(kLast);
-  own_.vector("velocity");
-  own_.scalar("pressure");
   partition_.balance(own_);
-  time_ = probe_->time();
+  prepare();
+  // the whole cloud gets the fields the solver added (velocity, pressure, shift, ...), as IsphSolver's cloud does
+  for (const auto& [name, f] : local_.scalars)
+    if (!internalField(name)) global.scalar(name);
+  for (const auto& [name, f] : local_.vectors) global.vector(name);
 }
 
 template <int D> DecomposedSolver<D>::~DecomposedSolver() = default;
 
+template <int D> void DecomposedSolver<D>::prepare() {
+  solver_.reset(); // (it refers to the halo and the working cloud)
+  halo_ = std::make_unique<Halo<D>>(comm_, own_, s_.domain, depth_, local_);
+  solver_ = std::make_unique<IsphSolver<D>>(registry_, s_, local_, boundaries_(local_), halo_.get());
+  CarriedState carried;
+  carried.time = time_;
+  carried.step = step_;
+  carried.pressureGuess = local_.scalar(kGuess);
+  carried.lastPressure = local_.scalar(kLast);
+  carried.lastDt = lastDt_;
+  solver_->setCarriedState(carried);
+}
+
+template <int D> void DecomposedSolver<D>::setTime(double t, long step) {
+  time_ = t, step_ = step;
+  solver_->setTime(t, step);
+}
+
 template <int D> StepInfo DecomposedSolver<D>::step() {
-  ParticleCloud<D> local;
-  const Halo<D> halo(comm_, own_, s_.domain, depth_, local);
-  lastCopies_ = halo.copies();
-  IsphSolver<D> solver(registry_, s_, local, boundaries_(local), &halo);
-  solver.setTime(time_, step_);
-  {
-    CarriedState carried;
-    carried.time = time_;
-    carried.step = step_;
-    carried.pressureGuess = local.scalar(kGuess);
-    carried.lastPressure = local.scalar(kLast);
-    carried.lastDt = lastDt_;
-    solver.setCarriedState(carried);
-  }
-  StepInfo info = solver.step();
-  bytes_ += halo.bytesSent(), messages_ += halo.messagesSent(), ++steps_;
-  const CarriedState after = solver.carriedState();
+  StepInfo info = solver_->step();
+  bytes_ += halo_->bytesSent(), messages_ += halo_->messagesSent(), ++steps_;
+  const CarriedState after = solver_->carriedState();
   time_ = after.time, step_ = after.step, lastDt_ = after.lastDt;
-  local.scalar(kGuess) = after.pressureGuess;
-  local.scalar(kLast) = after.lastPressure;
-  // the health check's per-particle data, in the case's order on the root
-  std::vector<Index> mine(size_t(halo.owned()));
+  std::vector<Index> mine(size_t(halo_->owned()));
   std::iota(mine.begin(), mine.end(), Index(0));
-  ParticleCloud<D> kept = selectParticles(local, mine);
-  {
-    auto& nb = kept.scalar("neighbourCount");
-    auto& ts = kept.scalar("truncatedSupport");
-    for (Index i = 0; i < kept.size(); ++i) {
-      nb[i] = info.neighbourCount.empty() ? 0.0 : double(info.neighbourCount[size_t(i)]);
-      ts[i] = info.truncatedSupport.empty() ? 0.0 : double(info.truncatedSupport[size_t(i)]);
-    }
-    ParticleCloud<D> all = gatherParticles(comm_, kept);
-    info.neighbourCount.assign(comm_.root() ? size_t(all.size()) : 0, 0);
-    info.truncatedSupport.assign(comm_.root() && !info.truncatedSupport.empty() ? size_t(all.size()) : 0, 0);
-    for (Index k = 0; k < (comm_.root() ? all.size() : 0); ++k) {
-      const auto i = size_t(all.scalar(kGlobalIndex)[k]);
-      info.neighbourCount[i] = int(all.scalar("neighbourCount")[k]);
-      if (!info.truncatedSupport.empty()) info.truncatedSupport[i] = char(all.scalar("truncatedSupport")[k]);
-    }
-    kept.scalars.erase("neighbourCount");
-    kept.scalars.erase("truncatedSupport");
-  }
-  own_ = std::move(kept);
+  own_ = selectParticles(local_, mine); // (between steps the own particles come first)
+  own_.scalar(kGuess) = after.pressureGuess.head(halo_->owned());
+  own_.scalar(kLast) = after.lastPressure.head(halo_->owned());
+  // the health check's neighbour counts, in the case's order on the root (no free surface on several ranks: the
+  // driver refuses it, so there is no truncated support to carry)
+  Eigen::VectorXd count(halo_->owned());
+  for (Index i = 0; i < count.size(); ++i) count[i] = double(info.neighbourCount[size_t(i)]);
+  const Eigen::VectorXd counts = inCaseOrder({count})[0];
+  info.neighbourCount.assign(size_t(counts.size()), 0);
+  for (Index i = 0; i < counts.size(); ++i) info.neighbourCount[size_t(i)] = int(counts[i]);
+  info.truncatedSupport.clear();
   if (partition_.imbalance(own_.size()) > imbalance_) partition_.balance(own_);
   else partition_.migrate(own_);
+  prepare();
   return info;
 }
 
+template <int D> std::vector<Eigen::VectorXd> DecomposedSolver<D>::inCaseOrder(const std::vector<Eigen::VectorXd>& fields) const {
+  auto name = [](size_t f) { return std::to_string(f); }; // (the fields of a cloud made for the gathering)
+  ParticleCloud<D> values(own_.size());
+  values.scalar(kGlobalIndex) = own_.scalar(kGlobalIndex);
+  for (size_t f = 0; f < fields.size(); ++f) values.scalar(name(f)) = fields[f];
+  const ParticleCloud<D> all = gatherParticles(comm_, values);
+  std::vector<Eigen::VectorXd> out(fields.size());
+  if (!comm_.root()) return out;
+  const auto& gi = all.scalar(kGlobalIndex);
+  for (size_t f = 0; f < fields.size(); ++f) {
+    const auto& v = all.scalar(name(f));
+    out[f] = Eigen::VectorXd::Zero(Index(isFluid_.size()));
+    for (Index k = 0; k < all.size(); ++k) out[f][Index(gi[k])] = v[k];
+  }
+  return out;
+}
+
 template <int D> std::vector<std::string> DecomposedSolver<D>::trafficSummary() const {
-  const auto own = comm_.allGather((long long)own_.size()), copies = comm_.allGather((long long)lastCopies_);
+  const auto own = comm_.allGather((long long)own_.size()), copies = comm_.allGather((long long)halo_->copies());
   const auto bytes = comm_.allGather(bytes_), messages = comm_.allGather(messages_);
   std::vector<std::string> lines;
   const double steps = double(std::max<long long>(steps_, 1));
@@ -149,29 +157,12 @@ template <int D> void DecomposedSolver<D>::gather(ParticleCloud<D>& global) cons
   }
 }
 
-template <int D> double DecomposedSolver<D>::kineticEnergy() const {
-  const auto& u = own_.vector("velocity");
-  const auto& gi = own_.scalar(kGlobalIndex);
-  double ke = 0;
-  for (Index i = 0; i < own_.size(); ++i)
-    if (isFluid_[size_t(gi[i])]) ke += 0.5 * s_.density * own_.volume[i] * u.row(i).squaredNorm();
-  return comm_.sum(ke);
-}
-
 template <int D> typename DecomposedSolver<D>::CarriedState DecomposedSolver<D>::carriedState() const {
   CarriedState c;
   c.time = time_, c.step = step_, c.lastDt = lastDt_;
-  const ParticleCloud<D> all = gatherParticles(comm_, own_);
-  if (comm_.root()) {
-    const Index n = Index(isFluid_.size());
-    c.pressureGuess = Eigen::VectorXd::Zero(n);
-    c.lastPressure = Eigen::VectorXd::Zero(n);
-    for (Index k = 0; k < all.size(); ++k) {
-      const Index i = Index(all.scalar(kGlobalIndex)[k]);
-      c.pressureGuess[i] = all.scalar(kGuess)[k];
-      c.lastPressure[i] = all.scalar(kLast)[k];
-    }
-  }
+  auto warm = inCaseOrder({own_.scalar(kGuess), own_.scalar(kLast)});
+  c.pressureGuess = std::move(warm[0]);
+  c.lastPressure = std::move(warm[1]);
   return c;
 }
 
@@ -185,6 +176,7 @@ template <int D> void DecomposedSolver<D>::setCarriedState(const CarriedState& c
     guess[k] = i < c.pressureGuess.size() ? c.pressureGuess[i] : 0.0;
     last[k] = i < c.lastPressure.size() ? c.lastPressure[i] : 0.0;
   }
+  prepare(); // (the working cloud carries the warm start to the copies)
 }
 
 template class DecomposedSolver<2>;

@@ -30,6 +30,11 @@ Communicator Communicator::world() {
   return Communicator(initialised ? MPI_COMM_WORLD : MPI_COMM_SELF);
 }
 
+const Communicator& Communicator::single() {
+  static const Communicator self(MPI_COMM_SELF);
+  return self;
+}
+
 Communicator::Communicator(MPI_Comm comm) : comm_(comm) {
   int initialised = 0;
   MPI_Initialized(&initialised);

@@ -113,7 +113,7 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
       wallVelocity_[size_t(w.particle[k])] = w.velocity[k];
       wallSpeed = std::max(wallSpeed, w.velocity[k].norm());
     }
-  if (halo_) wallSpeed = halo_->comm().max(wallSpeed);
+  wallSpeed = impl_->state.ranks().max(wallSpeed);
   const ParameterValues& pv = s_.parameters;
   viscousNumber_ = pv.number("viscousNumber");
   reorderParticles_ = pv.flag("reorderParticles");
@@ -130,11 +130,11 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
   gmres_ = resolveKrylovSolver(krylov, impl_->state.preconditioner->name()) == KrylovSolver::Gmres;
   // the step's modules: every registered one the scene needs, in their order
   // (every rank runs the same modules: a rank without walls of its own still has the walls module of the scene)
-  const bool walls = halo_ ? halo_->comm().any(!impl_->state.walls.empty()) : !impl_->state.walls.empty();
-  StepScene<D> scene{s_, walls, {}, impl_->state.preconditioner->name(), gmres_};
+  const Communicator& ranks = impl_->state.ranks();
+  StepScene<D> scene{s_, ranks.any(!impl_->state.walls.empty()), {}, impl_->state.preconditioner->name(), gmres_, ranks.size()};
   for (size_t j = 0; j < boundaries_.models.size(); ++j)
     scene.wallModels.push_back((j < boundaries_.names.size() ? boundaries_.names[j] : std::to_string(j)) + ": " +
-                               std::to_string(impl_->state.wallPoints[j].size()));
+                               std::to_string(ranks.sum((long long)impl_->state.wallPoints[j].size())));
   for (const auto& e : stepModules<D>())
     if (auto m = e.make(scene)) impl_->modules.emplace_back(e.name, std::move(m));
 }
@@ -163,7 +163,7 @@ template <int D> double IsphSolver<D>::kineticEnergy() const {
   const Index own = halo_ ? halo_->owned() : cloud_.size(); // (between steps the own particles come first)
   for (Index i = 0; i < own; ++i)
     if (isFluid_[size_t(i)]) ke += 0.5 * s_.density * cloud_.volume[i] * u.row(i).squaredNorm();
-  return halo_ ? halo_->comm().sum(ke) : ke;
+  return impl_->state.ranks().sum(ke);
 }
 
 template <int D> StepInfo IsphSolver<D>::step() {
@@ -179,7 +179,7 @@ template <int D> StepInfo IsphSolver<D>::step() {
 #pragma omp parallel for schedule(static) reduction(max : umax)
   for (Index i = 0; i < n; ++i)
     umax = std::max(umax, isFluid_[size_t(i)] ? velocity.row(i).norm() : wallVelocity_[size_t(i)].norm());
-  if (halo_) umax = halo_->comm().max(umax);
+  umax = impl_->state.ranks().max(umax);
   double dt = umax > 0 ? s_.cfl * h / umax : s_.dtMax;
   if (s_.viscosity > 0) dt = std::min(dt, viscousNumber_ * h * h / s_.viscosity);
   dt = std::min(dt, s_.dtMax);
@@ -219,8 +219,8 @@ template <int D> StepInfo IsphSolver<D>::step() {
 #pragma omp parallel for schedule(static) reduction(max : md, ms)
   for (Index i = 0; i < n; ++i)
     if (fluid[size_t(i)] && sv.owns(i)) { md = std::max(md, std::abs(st.divergence[i])); ms = std::max(ms, u.row(i).norm()); }
-  info.maxDivergence = halo_ ? halo_->comm().max(md) : md;
-  info.maxSpeed = halo_ ? halo_->comm().max(ms) : ms;
+  info.maxDivergence = sv.ranks().max(md);
+  info.maxSpeed = sv.ranks().max(ms);
   inCellOrder.restore();
   info.kineticEnergy = kineticEnergy();
   info.timings.add("other", since(t));

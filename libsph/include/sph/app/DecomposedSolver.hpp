@@ -2,14 +2,16 @@
 // IsphSolver that the run driver (sph/app/IsphCase.hpp) uses.
 //
 // Every rank owns the particles of its region (sph/parallel/Partition.hpp: Zoltan's recursive coordinate
-// bisection, by particle count). A step on a rank:
-//   1. builds its working cloud, its own particles and copies of the others' within the halo depth
-//      (sph/parallel/Halo.hpp): the support radius R, and for a wall particle its mirror distance 2 |x - b| plus R,
-//      plus h/2 for the motion within a step;
-//   2. runs IsphSolver's step on it (only the own rows computed, the copies exchanged between the step's parts,
-//      the pressure solved as one system with hypre: sph/parallel/DistributedPressureSolve.hpp);
-//   3. keeps its own particles, and sends those that left its region to the region's rank; when the largest rank
-//      holds more than decomposition.imbalance times the mean, the regions are cut anew.
+// bisection, by particle count). Each step on a rank:
+//   1. runs IsphSolver's step on the rank's working cloud: its own particles and copies of the others' within the
+//      halo depth (sph/parallel/Halo.hpp), the support radius R, and for a wall particle its mirror distance
+//      2 |x - b| plus R, plus h/2 for the motion within a step. Only the own rows are computed, the copies are
+//      exchanged between the step's parts, and the pressure is solved as one system with hypre
+//      (sph/linalg/DistributedPressureSolve.hpp);
+//   2. keeps its own particles, and sends those that left its region to the region's rank; when the largest rank
+//      holds more than decomposition.imbalance times the mean, the regions are cut anew;
+//   3. prepares the next step's working cloud, halo and solver (so that the scene's modules, reference velocity
+//      and row models are there to ask before the first step).
 // Output, probes, the health check and checkpoints work on the whole cloud, gathered on the root after every step
 // (gather()); a checkpoint so holds every particle in the case's order and restarts on any number of ranks.
 #pragma once
@@ -40,13 +42,13 @@ public:
 
   double time() const { return time_; }
   long stepCount() const { return step_; }
-  void setTime(double t, long step) { time_ = t, step_ = step; }
+  void setTime(double t, long step);
   const std::vector<char>& isFluid() const { return isFluid_; } // the case's order
-  std::vector<std::string> activeModules() const { return modules_; }
-  bool runs(const std::string& module) const { return probe_->runs(module); }
-  std::vector<std::string> ppeLaplacianRowModels() const { return probe_->ppeLaplacianRowModels(); }
-  double referenceVelocity() const { return probe_->referenceVelocity(); }
-  double kineticEnergy() const;
+  std::vector<std::string> activeModules() const { return solver_->activeModules(); }
+  bool runs(const std::string& module) const { return solver_->runs(module); }
+  std::vector<std::string> ppeLaplacianRowModels() const { return solver_->ppeLaplacianRowModels(); }
+  double referenceVelocity() const { return solver_->referenceVelocity(); } // (over all ranks)
+  double kineticEnergy() const { return solver_->kineticEnergy(); }         // (collective)
   // Collective: the root's holds the warm start in the case's order; setCarriedState takes one in that order.
   CarriedState carriedState() const;
   void setCarriedState(const CarriedState& state);
@@ -57,6 +59,9 @@ public:
   std::vector<std::string> trafficSummary() const;
 
 private:
+  void prepare(); // the working cloud, halo and solver of the next step, from the own particles
+  // On the root: the values of `fields` (per own particle) of every rank, in the case's order; elsewhere empty.
+  std::vector<Eigen::VectorXd> inCaseOrder(const std::vector<Eigen::VectorXd>& fields) const;
   const Registry& registry_;
   IsphSettings<D> s_;
   BoundaryFactory boundaries_;
@@ -64,12 +69,11 @@ private:
   Partition<D> partition_;
   ParticleCloud<D> own_; // with the fields globalIndex, pressureGuess, lastPressure
   std::vector<char> isFluid_;
-  std::unique_ptr<IsphSolver<D>> probe_; // on the whole cloud, never stepped: the scene's modules and reference velocity
-  std::vector<std::string> modules_;
-  ParticleCloud<D> probeCloud_;
+  ParticleCloud<D> local_; // the next step's working cloud, its halo and solver
+  std::unique_ptr<Halo<D>> halo_;
+  std::unique_ptr<IsphSolver<D>> solver_;
   double depth_ = 0, time_ = 0, lastDt_ = 0, imbalance_ = 1.1;
   long step_ = 0;
-  Index lastCopies_ = 0;
   long long bytes_ = 0, messages_ = 0, steps_ = 0; // sent by this rank in the steps of this process
 };
 

@@ -19,6 +19,8 @@ public:
   static void initialise();
   // MPI_COMM_WORLD (MPI initialised) or a single rank of its own (not initialised).
   static Communicator world();
+  // A single rank (MPI_COMM_SELF): its reductions return their argument.
+  static const Communicator& single();
   explicit Communicator(MPI_Comm comm);
 
   MPI_Comm comm() const { return comm_; }

@@ -53,6 +53,8 @@ template <int D> struct SolverState {
   const Halo<D>* halo = nullptr;
   std::vector<char> own, rows;
   bool owns(Index k) const { return own.empty() || own[size_t(k)]; }
+  // The ranks the step's sums and maxima run over (a single rank's return their argument).
+  const Communicator& ranks() const { return halo ? halo->comm() : Communicator::single(); }
   const std::vector<char>& searchedRows() const { return halo ? rows : fluid; }
 };
 
@@ -120,7 +122,7 @@ template <int D> struct StepState {
     if (solver.halo) solver.halo->exchange(f, solver.inverseOrder);
   }
   // A sum over this rank's own particles, summed over the ranks.
-  double sumOverRanks(double v) const { return solver.halo ? solver.halo->comm().sum(v) : v; }
+  double sumOverRanks(double v) const { return solver.ranks().sum(v); }
   // Seconds since the last mark, added to the timing `name` (for modules with several timed parts).
   void split(const std::string& name);
   std::chrono::steady_clock::time_point mark = std::chrono::steady_clock::now();
@@ -141,6 +143,7 @@ template <int D> struct StepScene {
   std::vector<std::string> wallModels; // their markers and models, for the log
   std::string preconditioner; // the PPE preconditioner's name
   bool gmres = false;         // the PPE solver is GMRES (else BiCGSTAB)
+  int ranks = 1;              // ranks of a decomposed run (the PPE is solved by hypre across them)
 };
 
 template <int D> using StepModuleFactory = std::function<std::unique_ptr<StepModule<D>>(const StepScene<D>&)>;

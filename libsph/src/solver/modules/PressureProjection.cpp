@@ -287,8 +287,10 @@ public:
     warmStart_ = w == "previous" ? WarmStart::Previous : w == "average" ? WarmStart::Average : WarmStart::Extrapolated;
     theta_ = p.number("projectionTheta");
     gmres_ = scene.gmres;
-    text_ = std::string("ppe(") + (gmres_ ? "GMRES(" + std::to_string(restart_) + ")" : std::string("BiCGSTAB")) + "+" +
-            scene.preconditioner + "), projection";
+    text_ = scene.ranks > 1 ? "ppe(hypre GMRES(" + std::to_string(restart_) + ")+BoomerAMG, " + std::to_string(scene.ranks) +
+                                  " ranks), projection"
+                            : std::string("ppe(") + (gmres_ ? "GMRES(" + std::to_string(restart_) + ")" : std::string("BiCGSTAB")) +
+                                  "+" + scene.preconditioner + "), projection";
   }
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) { return std::make_unique<PressureProjection>(scene); }
   std::string describe() const override { return text_; }
@@ -379,7 +381,7 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   guess = gather(guess, im.order);
   if (!guess.allFinite()) guess.setZero(); // an overflowing extrapolation must not poison the solve
   Eigen::VectorXd pn = guess;
-  const double bNorm = im.halo ? std::sqrt(st.sumOverRanks(b.squaredNorm())) : b.norm(); // (every rank takes one branch)
+  const double bNorm = std::sqrt(st.sumOverRanks(b.squaredNorm())); // (over the ranks: every rank takes one branch)
   if (!std::isfinite(bNorm)) { // a non-finite right-hand side (a blown-up predictor) is a failed solve, not a zero one
     info.ppeConverged = false;
     info.ppeResidual = bNorm;
