@@ -151,5 +151,5 @@ TEST(RanksAgree, FreeSurfaceOnTwoRanksIsRefused) {
   const fs::path d = caseCopy("hydrostaticTank", "test-tmp/RanksAgree/tank");
   const RunResult r = run(d, 2, "-endTime 0.01");
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_TRUE(contains(r.err, "system/solver.yaml: freeSurface.enabled: a free surface does not run on 2 ranks yet")) << r.err;
+  EXPECT_TRUE(contains(r.err, "system/solver.yaml:2:12: freeSurface.enabled: a free surface does not run on 2 ranks yet")) << r.err;
 }

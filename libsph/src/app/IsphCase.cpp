@@ -264,12 +264,11 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   if (root) probes.open(resumed ? std::optional<double>(tResume) : std::nullopt);
   if (root && !resumed) probes.sample(t0, cloud, isFluid);
   const std::string logPath = c.path("postProcessing/log.csv");
-  std::ofstream steplog;
-  {
+  std::ofstream steplog; // (only the root writes it; on the other ranks it stays closed)
+  if (root) {
     std::error_code ec;
     const auto size = fs::file_size(logPath, ec);
-    if (!root) {
-    } else if (resumed && !ec && size >= st.logBytes) { // drop the rows of steps after the checkpoint
+    if (resumed && !ec && size >= st.logBytes) { // drop the rows of steps after the checkpoint
       fs::resize_file(logPath, st.logBytes);
       steplog.open(logPath, std::ios::app);
     } else {
@@ -461,8 +460,8 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   };
   if (comm.distributed()) {
     if (s.parameters.flag("freeSurface.enabled"))
-      throw UserError(c.path("system/solver.yaml") + ": freeSurface.enabled: a free surface does not run on " +
-                          std::to_string(comm.size()) + " ranks yet",
+      throw UserError(s.parameters.location("freeSurface.enabled"),
+                      "a free surface does not run on " + std::to_string(comm.size()) + " ranks yet",
                       "run the case on one rank (without mpirun)");
     DecomposedSolver<D> solver(reg, s, cloud, [&](const ParticleCloud<D>& x) { return caseBoundaries<D>(c, x); }, comm);
     drive(solver);
