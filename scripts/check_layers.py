@@ -14,7 +14,7 @@ import sys
 
 # Each layer and the layers below it that it may include. Layers: core (types, errors), kernels, neighbours,
 # operators (stencils), plugin (the model registry), boundary (boundary-condition models), parallel (MPI ranks:
-# the communicator, regions, halo, the distributed pressure solve), linalg (Krylov solvers,
+# the communicator, regions, halo), linalg (Krylov solvers, the distributed pressure solve,
 # preconditioners), formats (file formats: YAML schema, VTK, particle files, checkpoints), verify (accuracy
 # studies), solver (the ISPH step), case (the case description and its geometry), app (the applications: the run
 # drivers, probes).

@@ -2,7 +2,7 @@
 // runs every test; a failure on any rank fails the run.
 #include "sph/neighbours/NeighbourList.hpp"
 #include "sph/parallel/CloudTransfer.hpp"
-#include "sph/parallel/DistributedPressureSolve.hpp"
+#include "sph/linalg/DistributedPressureSolve.hpp"
 #include "sph/parallel/Halo.hpp"
 #include "sph/parallel/Partition.hpp"
 

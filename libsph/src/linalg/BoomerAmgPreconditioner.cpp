@@ -8,6 +8,7 @@
 #include "sph/linalg/PressurePreconditioner.hpp"
 #include "sph/core/Error.hpp"
 #include "sph/linalg/ParallelVCycle.hpp"
+#include "BoomerAmgSettings.hpp"
 #include "sph/parallel/Communicator.hpp"
 
 #include <HYPRE.h>
@@ -36,10 +37,7 @@ void ensureMpiAndHypre() {
 // the layout HYPRE_IJMatrixAssemble makes from the same rows. Through the IJ interface the set-up step held four
 // copies of the matrix at once (the PPE's, a column and value copy for HYPRE_IJMatrixSetValues, hypre's auxiliary
 // rows and the assembled matrix): 0.5 kB per particle more at the step's peak (valgrind massif, sphBench isph 1e5).
-//
-// Diagonal shift: the singular PPE matrix would break the coarsest-level solve. Its size follows the smallest
-// non-zero eigenvalue of the PPE relative to its diagonal, ~ 1/N: a fixed 1e-4 gave 6, 7.3 and 23 iterations at
-// N = 1e4, 1e5, 1e6 (sphBench isph), because it distorts the smoothest modes at large N.
+// The diagonal is shifted by amgDiagonalShift (BoomerAmgSettings.hpp).
 hypre_ParCSRMatrix* copyToParCsr(const PpeMatrix& A) {
   const auto n = HYPRE_Int(A.rows());
   const auto nonZeros = HYPRE_Int(A.nonZeros());
@@ -57,7 +55,7 @@ hypre_ParCSRMatrix* copyToParCsr(const PpeMatrix& A) {
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   const double* a = A.valuePtr();
-  const double shift = std::min(1e-4, 1.0 / double(std::max<HYPRE_Int>(n, 1)));
+  const double shift = amgDiagonalShift(double(n));
 #pragma omp parallel for schedule(static)
   for (HYPRE_Int i = 0; i < n; ++i) {
     HYPRE_Int q = outer[i];
@@ -106,17 +104,12 @@ public:
       HYPRE_IJVectorAssemble(ij[k]);
       HYPRE_IJVectorGetObject(ij[k], reinterpret_cast<void**>(&par[k]));
     }
-    HYPRE_Solver amg = nullptr;
-    HYPRE_BoomerAMGCreate(&amg);
-    HYPRE_BoomerAMGSetPrintLevel(amg, 0);
+    HYPRE_Solver amg = createBoomerAmg();
     // The hierarchy's settings; the smoothing is ParallelVCycle's (one forward hybrid l1-Gauss-Seidel sweep down,
     // one backward sweep up: half the work of a symmetric sweep at both, for 6.8 against 6 iterations per step at
     // 1e4 and 4.6 against 3.6 at 1e6 with hypre's cycle, and faster steps; docs/results/performance.md).
     // hypre's relaxation is set to Jacobi only so that its set-up computes no l1 norms of its own.
-    HYPRE_BoomerAMGSetCoarsenType(amg, 10); // HMIS
-    HYPRE_BoomerAMGSetInterpType(amg, 6);   // extended+i
     HYPRE_BoomerAMGSetRelaxType(amg, 0);
-    HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
     // One level of aggressive coarsening: a smaller hierarchy (the peak resident set of an ISPH step at 1e6 fell
     // from 2,175 to 2,018 B per particle) for the same step time (2.39 against 2.38 s, GMRES to 1e-8), though it
     // takes more iterations (5.8 against 4.6 per step).

@@ -8,7 +8,7 @@
 #include "sph/linalg/Bicgstab.hpp"
 #include "sph/linalg/Gmres.hpp"
 #include "sph/linalg/KrylovSolver.hpp"
-#include "sph/parallel/DistributedPressureSolve.hpp"
+#include "sph/linalg/DistributedPressureSolve.hpp"
 #include "sph/solver/StepModule.hpp"
 
 #include <algorithm>
@@ -197,7 +197,7 @@ void scatter(const Eigen::VectorXd& v, const std::vector<Index>& order, Eigen::V
 } // namespace
 
 // The system of one rank of a decomposed run handed to hypre as this rank's rows of one distributed system
-// (sph/parallel/DistributedPressureSolve.hpp): the own rows, numbered after the rows of the lower ranks; a column
+// (sph/linalg/DistributedPressureSolve.hpp): the own rows, numbered after the rows of the lower ranks; a column
 // of a copy takes its owner's number. x: the guess on entry, the solution on the own rows on return (the
 // copies' rows are the caller's to exchange).
 template <int D>

@@ -1,6 +1,7 @@
-// The distributed pressure solve (see sph/parallel/DistributedPressureSolve.hpp).
-#include "sph/parallel/DistributedPressureSolve.hpp"
+// The distributed pressure solve (see sph/linalg/DistributedPressureSolve.hpp).
+#include "sph/linalg/DistributedPressureSolve.hpp"
 #include "sph/core/Error.hpp"
+#include "BoomerAmgSettings.hpp"
 
 #include <HYPRE.h>
 #include <HYPRE_krylov.h>
@@ -109,7 +110,7 @@ DistributedSolveResult solveDistributedPressure(const Communicator& comm, const 
             "distributed pressure solve: inconsistent row data");
   MPI_Comm mc = comm.comm();
   HYPRE_IJMatrix Aij = assemble(mc, r, 0.0);
-  HYPRE_IJMatrix Sij = assemble(mc, r, std::min(1e-4, 1.0 / double(std::max<long long>(r.total, 1))));
+  HYPRE_IJMatrix Sij = assemble(mc, r, amgDiagonalShift(double(r.total)));
   HYPRE_IJVector bij = vector(mc, r.first, r.b), xij = vector(mc, r.first, x);
   ConstrainedParCsr op;
   HYPRE_ParCSRMatrix A = nullptr, S = nullptr;
@@ -125,12 +126,7 @@ DistributedSolveResult solveDistributedPressure(const Communicator& comm, const 
   HYPRE_IJVectorGetObject(bij, reinterpret_cast<void**>(&b));
   HYPRE_IJVectorGetObject(xij, reinterpret_cast<void**>(&xp));
 
-  HYPRE_Solver amg = nullptr;
-  HYPRE_BoomerAMGCreate(&amg);
-  HYPRE_BoomerAMGSetPrintLevel(amg, 0);
-  HYPRE_BoomerAMGSetCoarsenType(amg, 10); // HMIS
-  HYPRE_BoomerAMGSetInterpType(amg, 6);   // extended+i
-  HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
+  HYPRE_Solver amg = createBoomerAmg(); // one V-cycle (hypre's own smoothing) per application
   HYPRE_BoomerAMGSetMaxIter(amg, 1);
   HYPRE_BoomerAMGSetTol(amg, 0.0);
 

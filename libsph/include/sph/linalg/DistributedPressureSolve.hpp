@@ -5,8 +5,8 @@
 // (A + c s w^T) x = b, A sparse with rows summing to zero, the rank-one term its zero-mean constraint. hypre's
 // GMRES runs on it with the rank-one term in its product (hypre's Krylov functions with libsph's matrix-vector
 // product: the ParCSR product plus c s (w . x), w . x summed over the ranks); BoomerAMG is set up on A with its
-// diagonal scaled by 1 + min(1e-4, 1/N), the shift libsph's amg preconditioner gives its coarsest level
-// (sph/linalg/PressurePreconditioner.hpp).
+// diagonal scaled by 1 + min(1e-4, 1/N), with the hierarchy settings of libsph's amg preconditioner
+// (BoomerAmgSettings.hpp in libsph/src/linalg).
 #pragma once
 #include "sph/core/Types.hpp"
 #include "sph/parallel/Communicator.hpp"
