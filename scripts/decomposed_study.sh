@@ -23,6 +23,7 @@ out=docs/results/decomposedRuns.md
   echo "| ranks x threads | wall s | ppeSolve s | stencils s | neighbours s | output/setup s | PPE iterations per step |"
   echo "|---|---|---|---|---|---|---|"
 } > "$out"
+declare -A walls
 for setting in "1 1" "1 2" "2 1"; do
   read -r ranks threads <<< "$setting"
   dir="$work/r${ranks}t${threads}"
@@ -36,6 +37,7 @@ for setting in "1 1" "1 2" "2 1"; do
   wall=$(sed -n 's/.* in \([0-9.]*\) s:.*/\1/p' <<< "$line")
   its=$(awk -F, 'NR > 1 { s += $6; n++ } END { printf "%.1f", s / n }' "$dir/postProcessing/log.csv")
   echo "| $ranks x $threads | $wall | $(part ppeSolve) | $(part stencils) | $(part neighbours) | $(part output/setup) | $its |" >> "$out"
+  walls[$ranks$threads]=$wall
   [[ $ranks -gt 1 ]] && grep -E "isph: (rank|[0-9]+ cuts)" "$dir.log" | sed 's/^isph: /- /' > "$work/traffic"
 done
 {
@@ -43,5 +45,15 @@ done
   echo "Two ranks, the halo and the exchanges (the log's last lines):"
   echo
   cat "$work/traffic"
+  echo
+  echo "Strong-scaling efficiency of two ranks, wall(1 x 1) / (2 wall(2 x 1)): $(awk -v a="${walls[11]}" -v b="${walls[21]}" 'BEGIN { printf "%.0f", 100 * a / (2 * b) }') %;"
+  echo "of two threads, wall(1 x 1) / (2 wall(1 x 2)): $(awk -v a="${walls[11]}" -v b="${walls[12]}" 'BEGIN { printf "%.0f", 100 * a / (2 * b) }') %."
+  echo "The explicit parts (stencils, neighbours) divide among the ranks as among threads. The distributed PPE sets"
+  echo "BoomerAMG up at every step (the one-rank path reuses its preconditioner for ppePreconditionerInterval steps),"
+  echo "and output/setup holds the gathering of the whole cloud on rank 0 after every step."
+  echo
+  echo "How closely the ranks agree is measured by the tests: \`build/bin/ranksAgreeTests\` (label mpi) prints the"
+  echo "largest differences of velocity, pressure and positions of 2 ranks against 1 (Taylor-Green, the Re = 100 cavity,"
+  echo "restarts across rank counts)."
 } >> "$out"
 cat "$out"

@@ -57,6 +57,7 @@ Halo<D>::Halo(const Communicator& comm, const ParticleCloud<D>& own, const Box<D
 template <int D> void Halo<D>::exchangeColumns(double* data, Index rows, int columns, const std::vector<Index>& where) const {
   const int P = comm_.size();
   SPH_CHECK(rows == owned_ + copies_, "halo exchange of a field of " << rows << " rows on " << owned_ + copies_ << " particles");
+  if (!comm_.distributed()) return; // (one rank has no copies)
   auto row = [&](Index i) { return where.empty() ? i : where[size_t(i)]; };
   std::vector<int> sendCount(static_cast<size_t>(P)), sendDispl(static_cast<size_t>(P)), recvCount(static_cast<size_t>(P)), recvDispl(static_cast<size_t>(P));
   std::vector<double> out, in(static_cast<size_t>(copies_) * size_t(columns));
@@ -70,7 +71,6 @@ template <int D> void Halo<D>::exchangeColumns(double* data, Index rows, int col
     recvDispl[size_t(q)] = from;
     from += recvCount[size_t(q)];
   }
-  if (!comm_.distributed()) return;
   count(columns);
   MPI_Alltoallv(out.data(), sendCount.data(), sendDispl.data(), MPI_DOUBLE, in.data(), recvCount.data(), recvDispl.data(),
                 MPI_DOUBLE, comm_.comm());
