@@ -9,8 +9,11 @@
 //   stencils    Operator::build of NORMAL, PART_INVERSE2, FULL_INVERSE2, FULL_INVERSE2_HESSIAN, CORRECTED_GRADIENT, QUADRATIC_GRADIENT
 //   stream      STREAM-like triad a = b + s c over three arrays whose total size is >= 4 x the last-level cache
 //   apply       Stencil::apply of the FULL_INVERSE2 Laplacian (one component): time, bandwidth, fraction of triad
-//   isph        IsphSolver<D>::step() on a periodic Taylor-Green box (3D: the same field, w = 0) (mean over --isph-steps after --isph-warmup untimed steps)
+//   isph        IsphSolver<D>::step() on a periodic Taylor-Green box (3D: the same field, w = 0) (mean over --isph-steps after --isph-warmup untimed steps);
+//               under mpirun -np N, the step of a run decomposed over the N ranks (sph/app/DecomposedSolver.hpp),
+//               timed on rank 0 (the ranks wait for each other at every step), which alone writes the results
 // Writes <out>/bench.csv and <out>/bench.md.
+#include "sph/app/DecomposedSolver.hpp"
 #include "sph/core/Lattice.hpp"
 #include "sph/formats/YamlSchema.hpp"
 #include "sph/neighbours/NeighbourList.hpp"
@@ -552,7 +555,8 @@ template <int D> void benchIsph(const Options& o, const Registry& reg, double si
       u(i, 0) = -std::cos(twoPi * x) * std::sin(twoPi * y);
       u(i, 1) = std::sin(twoPi * x) * std::cos(twoPi * y);
     }
-    IsphSolver<D> solver(reg, s, cloud, Boundaries<D>::allFluid(n));
+    const Communicator comm = Communicator::world();
+    auto time = [&](auto& solver) {
     auto t0 = clk::now();
     const StepInfo warm = solver.step();
     const double warmSec = seconds(t0, clk::now());
@@ -587,8 +591,18 @@ template <int D> void benchIsph(const Options& o, const Registry& reg, double si
               {"cpu_sys_per_wall", fmt((s1 - s0) / total, 3)},
               {"minor_faults_per_step", fmt(faults / steps)}})
       extra.push_back(std::move(kv));
-    res.add({"isph", D, n, t, "TaylorGreen/" + pc + (solver.usesGmres() ? "/gmres" : "") + toleranceTag, mean, mean / double(n) * 1e6,
-             std::move(extra)});
+    if (comm.distributed()) extra.emplace_back("ranks", std::to_string(comm.size()));
+    const std::string ranks = comm.distributed() ? "/" + std::to_string(comm.size()) + "ranks" : "";
+    res.add({"isph", D, n, t, "TaylorGreen/" + pc + (solver.usesGmres() ? "/gmres" : "") + toleranceTag + ranks, mean,
+             mean / double(n) * 1e6, std::move(extra)});
+    };
+    if (comm.distributed()) {
+      DecomposedSolver<D> solver(reg, s, cloud, [](const ParticleCloud<D>& x) { return Boundaries<D>::allFluid(x.size()); }, comm);
+      time(solver);
+    } else {
+      IsphSolver<D> solver(reg, s, cloud, Boundaries<D>::allFluid(n));
+      time(solver);
+    }
   }
 }
 
@@ -731,6 +745,9 @@ bool fits(int dim, double size, const char* item) {
 } // namespace
 
 int main(int argc, char** argv) {
+  if (Communicator::launchedByMpi()) Communicator::initialise(); // (mpirun -np N: a decomposed isph item)
+  const bool root = Communicator::world().root();
+  if (!root) std::cout.setstate(std::ios::failbit);
   try {
     const Options o = parseOptions(argc, argv);
     if (o.repeat < 1 || o.isphSteps < 1 || o.isphWarmup < 1)
@@ -764,6 +781,7 @@ int main(int argc, char** argv) {
         for (double size : o.sizesFor("isph"))
           if (fits(d, size * 3, "isph")) d == 2 ? benchIsph<2>(o, reg, size, res) : benchIsph<3>(o, reg, size, res);
     const double wall = seconds(start, clk::now());
+    if (!root) return 0;
     writeCsv(o.out / "bench.csv", res);
     writeMarkdown(o.out / "bench.md", res, o, wall, loadBefore);
     std::cout << "wrote " << (o.out / "bench.csv").string() << " and " << (o.out / "bench.md").string() << " ("
@@ -771,9 +789,11 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const UserError& e) {
     std::cerr << "sphBench: " << e.what() << '\n';
+    if (Communicator::world().distributed()) MPI_Abort(Communicator::world().comm(), 2); // (no rank waits forever)
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "sphBench: internal error: " << e.what() << '\n';
+    if (Communicator::world().distributed()) MPI_Abort(Communicator::world().comm(), 3);
     return 3;
   }
 }

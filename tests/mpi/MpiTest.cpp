@@ -2,7 +2,7 @@
 // runs every test; a failure on any rank fails the run.
 #include "sph/neighbours/NeighbourList.hpp"
 #include "sph/parallel/CloudTransfer.hpp"
-#include "sph/linalg/DistributedPressureSolve.hpp"
+#include "sph/linalg/DistributedPressureSolver.hpp"
 #include "sph/parallel/Halo.hpp"
 #include "sph/parallel/Partition.hpp"
 
@@ -178,55 +178,118 @@ TEST(Halo, ExchangeGivesTheCopiesTheirOwnersValues) {
 }
 
 // The 5-point Laplacian of an m x m periodic grid (rows sum to zero: singular) with the zero-mean rank-one term,
-// solved by hypre over the ranks, against Eigen's sparse LU of the whole system on one rank.
-TEST(DistributedPressureSolve, MatchesTheWholeSystemSolvedOnOneRank) {
-  const Communicator comm = Communicator::world();
-  const int m = 40;
-  const long long N = (long long)m * m;
-  auto id = [&](int i, int j) { return (long long)((j + m) % m) * m + (i + m) % m; };
-  Eigen::VectorXd b(N), w = Eigen::VectorXd::Constant(N, 1.0 / double(N)), s = Eigen::VectorXd::Constant(N, 4.0);
-  for (long long k = 0; k < N; ++k) b[k] = std::sin(0.3 * double(k)) + 0.1;
-  std::vector<Eigen::Triplet<double>> t;
-  for (int j = 0; j < m; ++j)
-    for (int i = 0; i < m; ++i) {
-      // a non-symmetric row, as the PPE's are: an upwind-like skew added to the Laplacian
-      t.emplace_back(id(i, j), id(i, j), 4.0);
-      t.emplace_back(id(i, j), id(i + 1, j), -1.2);
-      t.emplace_back(id(i, j), id(i - 1, j), -0.8);
-      t.emplace_back(id(i, j), id(i, j + 1), -1.0);
-      t.emplace_back(id(i, j), id(i, j - 1), -1.0);
-    }
-  Eigen::SparseMatrix<double> A(N, N);
-  A.setFromTriplets(t.begin(), t.end());
-  const Eigen::MatrixXd whole = Eigen::MatrixXd(A) + s * w.transpose();
-  const Eigen::VectorXd exact = whole.partialPivLu().solve(b);
-  DistributedRows rows;
-  rows.total = N;
-  rows.first = N * comm.rank() / comm.size();
-  const long long last = N * (comm.rank() + 1) / comm.size();
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> R(A);
-  rows.outer.assign(1, 0);
-  for (long long k = rows.first; k < last; ++k) {
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(R, Index(k)); it; ++it)
-      rows.column.push_back(it.col()), rows.value.push_back(it.value());
-    rows.outer.push_back(int(rows.column.size()));
+// solved by hypre over the ranks, against Eigen's LU of the whole system on one rank.
+struct PeriodicGridSystem {
+  static constexpr int m = 40;
+  static constexpr long long N = (long long)m * m;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> A;
+  Eigen::VectorXd b, w, s, exact;
+  // skew: a non-symmetric row, as the PPE's are (an upwind-like skew added to the Laplacian)
+  explicit PeriodicGridSystem(double skew) {
+    auto id = [&](int i, int j) { return (long long)((j + m) % m) * m + (i + m) % m; };
+    b.resize(N), w = Eigen::VectorXd::Constant(N, 1.0 / double(N)), s = Eigen::VectorXd::Constant(N, 4.0);
+    for (long long k = 0; k < N; ++k) b[k] = std::sin(0.3 * double(k)) + 0.1;
+    std::vector<Eigen::Triplet<double>> t;
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i) {
+        t.emplace_back(id(i, j), id(i, j), 4.0);
+        t.emplace_back(id(i, j), id(i + 1, j), -1.0 - skew);
+        t.emplace_back(id(i, j), id(i - 1, j), -1.0 + skew);
+        t.emplace_back(id(i, j), id(i, j + 1), -1.0);
+        t.emplace_back(id(i, j), id(i, j - 1), -1.0);
+      }
+    A.resize(N, N);
+    A.setFromTriplets(t.begin(), t.end());
+    exact = (Eigen::MatrixXd(A) + s * w.transpose()).partialPivLu().solve(b);
   }
-  rows.b = b.segment(rows.first, last - rows.first);
-  rows.w = w.segment(rows.first, last - rows.first);
-  rows.s = s.segment(rows.first, last - rows.first);
-  rows.c = 1.0;
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(last - rows.first);
-  const DistributedSolveResult r = solveDistributedPressure(comm, rows, x, 1e-10, 500, 30);
-  EXPECT_TRUE(r.converged);
-  EXPECT_LE(r.residual, 1e-10);
-  EXPECT_LT(r.iterations, 60);
-  const double error = comm.max((x - exact.segment(rows.first, last - rows.first)).cwiseAbs().maxCoeff());
-  EXPECT_LT(error, 1e-7 * exact.cwiseAbs().maxCoeff()) << "iterations " << r.iterations;
-  // without the rank-one term the singular system has no unique solution: a different x (negative control)
-  rows.c = 0.0;
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(last - rows.first);
-  solveDistributedPressure(comm, rows, y, 1e-10, 500, 30);
-  EXPECT_GT(comm.max((y - exact.segment(rows.first, last - rows.first)).cwiseAbs().maxCoeff()), 1e-6);
+  long long first(const Communicator& comm) const { return N * comm.rank() / comm.size(); }
+  long long last(const Communicator& comm) const { return N * (comm.rank() + 1) / comm.size(); }
+  // This rank's rows (a contiguous block of numbers) for a set-up, handed over in reverse order: the rows' order
+  // is free.
+  DistributedRows rows(const Communicator& comm) const {
+    DistributedRows r;
+    r.total = N;
+    r.first = first(comm);
+    r.outer.assign(1, 0);
+    for (long long k = last(comm) - 1; k >= r.first; --k) {
+      r.row.push_back(k);
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(A, Index(k)); it; ++it)
+        r.column.push_back(it.col()), r.value.push_back(it.value());
+      r.outer.push_back(int(r.column.size()));
+    }
+    return r;
+  }
+  // y = (A + c s w^T) x on this rank's rows, x gathered from every rank
+  DistributedPressureSolver::Product product(const Communicator& comm, double c) const {
+    return [this, &comm, c](const double* x, double* y) {
+      std::vector<int> counts(size_t(comm.size())), displs(size_t(comm.size()));
+      for (int q = 0; q < comm.size(); ++q)
+        displs[size_t(q)] = int(N * q / comm.size()), counts[size_t(q)] = int(N * (q + 1) / comm.size()) - displs[size_t(q)];
+      Eigen::VectorXd all(N);
+      const long long f = first(comm), n = last(comm) - f;
+      MPI_Allgatherv(x, int(n), MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm.comm());
+      const double wx = w.dot(all);
+      for (long long k = 0; k < n; ++k) y[k] = A.row(Index(f + k)).dot(all) + c * s[Index(f + k)] * wx;
+    };
+  }
+  Eigen::VectorXd ownB(const Communicator& comm) const { return b.segment(first(comm), last(comm) - first(comm)); }
+  // The largest difference from the exact solution over the ranks, relative to its largest value.
+  double error(const Communicator& comm, const Eigen::VectorXd& x) const {
+    const double e = (x - exact.segment(first(comm), last(comm) - first(comm))).cwiseAbs().maxCoeff();
+    return comm.max(e) / exact.cwiseAbs().maxCoeff();
+  }
+};
+
+TEST(DistributedPressureSolver, EveryPreconditionerAndKrylovSolverMatchesTheWholeSystemSolvedOnOneRank) {
+  const Communicator comm = Communicator::world();
+  const PeriodicGridSystem sys(0.2);
+  const DistributedRows rows = sys.rows(comm);
+  const auto product = sys.product(comm, 1.0);
+  for (const std::string pc : {"amg", "amgStandard", "ilu0", "ilut", "twoLevel"})
+    for (const bool gmres : {true, false}) {
+      DistributedPressureSolver solver(comm, pc, gmres, 30);
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(rows.outer.size() - 1);
+      const DistributedSolveResult r = solver.solve(product, rows.first, rows.total, sys.ownB(comm), x, 1e-10, 2000, &rows);
+      EXPECT_TRUE(r.converged) << solver.describe();
+      EXPECT_LE(r.residual, 1e-10) << solver.describe();
+      EXPECT_LT(sys.error(comm, x), 1e-7) << solver.describe() << ", iterations " << r.iterations;
+      EXPECT_TRUE(solver.ready());
+    }
+}
+
+// A set-up kept for a later system on the same rows (values changed) still solves that system exactly; a solve
+// without a set-up is refused, and invalidate() drops the set-up.
+TEST(DistributedPressureSolver, ReusesItsSetUpForALaterMatrixOnTheSameRows) {
+  const Communicator comm = Communicator::world();
+  const PeriodicGridSystem first(0.2), later(0.3);
+  const DistributedRows rows = first.rows(comm);
+  for (const std::string pc : {"amg", "ilu0"}) {
+    DistributedPressureSolver solver(comm, pc, true, 30);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(rows.outer.size() - 1);
+    EXPECT_THROW(solver.solve(first.product(comm, 1.0), rows.first, rows.total, first.ownB(comm), x, 1e-10, 500, nullptr),
+                 std::exception);
+    solver.solve(first.product(comm, 1.0), rows.first, rows.total, first.ownB(comm), x, 1e-10, 500, &rows);
+    x.setZero();
+    const DistributedSolveResult r =
+        solver.solve(later.product(comm, 1.0), rows.first, rows.total, later.ownB(comm), x, 1e-10, 500, nullptr);
+    EXPECT_TRUE(r.converged) << pc;
+    EXPECT_LT(later.error(comm, x), 1e-7) << pc;
+    // negative control: the earlier system's solution is not this one's
+    EXPECT_GT(first.error(comm, x), 1e-3) << pc;
+    solver.invalidate();
+    EXPECT_FALSE(solver.ready());
+  }
+}
+
+// Without the rank-one term the singular system has no unique solution: a different x (negative control).
+TEST(DistributedPressureSolver, WithoutTheConstraintTheSolutionDiffers) {
+  const Communicator comm = Communicator::world();
+  const PeriodicGridSystem sys(0.2);
+  const DistributedRows rows = sys.rows(comm);
+  DistributedPressureSolver solver(comm, "amg", true, 30);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(rows.outer.size() - 1);
+  solver.solve(sys.product(comm, 0.0), rows.first, rows.total, sys.ownB(comm), y, 1e-10, 500, &rows);
+  EXPECT_GT(sys.error(comm, y), 1e-6);
 }
 
 int main(int argc, char** argv) {

@@ -21,7 +21,8 @@ namespace {
 constexpr const char* kGlobalIndex = "globalIndex";
 constexpr const char* kGuess = "pressureGuess";
 constexpr const char* kLast = "lastPressure";
-bool internalField(const std::string& name) { return name == kGlobalIndex || name == kGuess || name == kLast; }
+constexpr const char* kCount = "neighbourCount";
+bool internalField(const std::string& name) { return name == kGlobalIndex || name == kGuess || name == kLast || name == kCount; }
 } // namespace
 
 template <int D>
@@ -53,6 +54,7 @@ DecomposedSolver<D>::DecomposedSolver(const Registry& reg, IsphSettings<D> s, Pa
   for (size_t k = 0; k < mine.size(); ++k) gi[Index(k)] = double(mine[k]);
   own_.scalar(kGuess);
   own_.scalar(kLast);
+  own_.scalar(kCount);
   partition_.balance(own_);
   prepare();
   // the whole cloud gets the fields the solver added (velocity, pressure, shift, ...), as IsphSolver's cloud does
@@ -66,13 +68,15 @@ template <int D> DecomposedSolver<D>::~DecomposedSolver() = default;
 template <int D> void DecomposedSolver<D>::prepare() {
   solver_.reset(); // (it refers to the halo and the working cloud)
   halo_ = std::make_unique<Halo<D>>(comm_, own_, s_.domain, depth_, local_);
-  solver_ = std::make_unique<IsphSolver<D>>(registry_, s_, local_, boundaries_(local_), halo_.get());
+  solver_ = std::make_unique<IsphSolver<D>>(registry_, s_, local_, boundaries_(local_), halo_.get(), &pressure_);
   CarriedState carried;
   carried.time = time_;
   carried.step = step_;
   carried.pressureGuess = local_.scalar(kGuess);
   carried.lastPressure = local_.scalar(kLast);
   carried.lastDt = lastDt_;
+  carried.preconditionerAge = preconditionerAge_;
+  carried.preconditionerIterations = preconditionerIterations_;
   solver_->setCarriedState(carried);
 }
 
@@ -86,21 +90,23 @@ template <int D> StepInfo DecomposedSolver<D>::step() {
   bytes_ += halo_->bytesSent(), messages_ += halo_->messagesSent(), ++steps_;
   const CarriedState after = solver_->carriedState();
   time_ = after.time, step_ = after.step, lastDt_ = after.lastDt;
+  preconditionerAge_ = after.preconditionerAge, preconditionerIterations_ = after.preconditionerIterations;
   std::vector<Index> mine(size_t(halo_->owned()));
   std::iota(mine.begin(), mine.end(), Index(0));
   own_ = selectParticles(local_, mine); // (between steps the own particles come first)
   own_.scalar(kGuess) = after.pressureGuess.head(halo_->owned());
   own_.scalar(kLast) = after.lastPressure.head(halo_->owned());
-  // the health check's neighbour counts, in the case's order on the root (no free surface on several ranks: the
-  // driver refuses it, so there is no truncated support to carry)
-  Eigen::VectorXd count(halo_->owned());
+  // the health check's neighbour counts go with the particles (no free surface on several ranks: the driver
+  // refuses it, so there is no truncated support to carry)
+  auto& count = own_.scalar(kCount);
   for (Index i = 0; i < count.size(); ++i) count[i] = double(info.neighbourCount[size_t(i)]);
-  const Eigen::VectorXd counts = inCaseOrder({count})[0];
-  info.neighbourCount.assign(size_t(counts.size()), 0);
-  for (Index i = 0; i < counts.size(); ++i) info.neighbourCount[size_t(i)] = int(counts[i]);
+  info.neighbourCount.clear();
   info.truncatedSupport.clear();
-  if (partition_.imbalance(own_.size()) > imbalance_) partition_.balance(own_);
-  else partition_.migrate(own_);
+  if (solver_->preconditionerRebuildDue()) { // (see the header, 2.)
+    if (partition_.imbalance(own_.size()) > imbalance_) partition_.balance(own_);
+    else partition_.migrate(own_);
+    pressure_->invalidate();
+  }
   prepare();
   return info;
 }
@@ -120,6 +126,32 @@ template <int D> std::vector<Eigen::VectorXd> DecomposedSolver<D>::inCaseOrder(c
     for (Index k = 0; k < all.size(); ++k) out[f][Index(gi[k])] = v[k];
   }
   return out;
+}
+
+template <int D>
+HealthVerdict DecomposedSolver<D>::checkHealth(ParticleCloud<D>& global, const Box<D>& domain, const StepInfo& info,
+                                               const HealthLimits& limits) const {
+  StepInfo mine = info;
+  const auto& count = own_.scalar(kCount);
+  const auto& gi = own_.scalar(kGlobalIndex);
+  std::vector<char> fluid(size_t(own_.size()));
+  mine.neighbourCount.resize(size_t(own_.size()));
+  for (Index i = 0; i < own_.size(); ++i)
+    fluid[size_t(i)] = isFluid_[size_t(gi[i])], mine.neighbourCount[size_t(i)] = int(count[i]);
+  HealthVerdict verdict = sph::checkHealth<D>(own_, fluid, domain, mine, limits);
+  if (!comm_.any(!verdict.healthy())) return verdict;
+  // the one-rank verdict of the whole cloud, on the root
+  gather(global);
+  const Eigen::VectorXd counts = inCaseOrder({count})[0];
+  if (comm_.root()) {
+    mine.neighbourCount.assign(size_t(counts.size()), 0);
+    for (Index i = 0; i < counts.size(); ++i) mine.neighbourCount[size_t(i)] = int(counts[i]);
+    verdict = sph::checkHealth<D>(global, isFluid_, domain, mine, limits);
+    SPH_CHECK(!verdict.healthy(), "the health check failed on a rank but not on the whole cloud");
+  } else if (verdict.healthy()) {
+    verdict.field = "(another rank's particles)";
+  }
+  return verdict;
 }
 
 template <int D> std::vector<std::string> DecomposedSolver<D>::trafficSummary() const {
@@ -160,6 +192,7 @@ template <int D> void DecomposedSolver<D>::gather(ParticleCloud<D>& global) cons
 template <int D> typename DecomposedSolver<D>::CarriedState DecomposedSolver<D>::carriedState() const {
   CarriedState c;
   c.time = time_, c.step = step_, c.lastDt = lastDt_;
+  c.preconditionerAge = preconditionerAge_, c.preconditionerIterations = preconditionerIterations_;
   auto warm = inCaseOrder({own_.scalar(kGuess), own_.scalar(kLast)});
   c.pressureGuess = std::move(warm[0]);
   c.lastPressure = std::move(warm[1]);
@@ -168,6 +201,8 @@ template <int D> typename DecomposedSolver<D>::CarriedState DecomposedSolver<D>:
 
 template <int D> void DecomposedSolver<D>::setCarriedState(const CarriedState& c) {
   time_ = c.time, step_ = c.step, lastDt_ = c.lastDt;
+  preconditionerAge_ = c.preconditionerAge, preconditionerIterations_ = c.preconditionerIterations;
+  if (pressure_) pressure_->invalidate(); // (a new start: no set-up of this process's is kept)
   const auto& gi = own_.scalar(kGlobalIndex);
   auto& guess = own_.scalar(kGuess);
   auto& last = own_.scalar(kLast);

@@ -187,9 +187,12 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
 
   auto drive = [&](auto& solver) {
   constexpr bool decomposed = std::is_same_v<std::decay_t<decltype(solver)>, DecomposedSolver<D>>;
-  // the root's cloud takes every rank's particles (probes, health, output and checkpoints read it)
-  auto gatherCloud = [&] {
-    if constexpr (decomposed) solver.gather(cloud);
+  // A decomposed run: the root's cloud takes every rank's particles when probes, output, a checkpoint or the
+  // deviations read it (collective: every rank calls it at the same points of the run).
+  bool stale = false;
+  auto current = [&] {
+    if constexpr (decomposed)
+      if (stale) solver.gather(cloud), stale = false;
   };
   const double Uref = solver.referenceVelocity();
   const std::vector<char>& isFluid = solver.isFluid();
@@ -280,6 +283,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   }
 
   auto output = [&](double t) {
+    current();
     if (!root) return;
     vtk.write(t, cloud, fields);
     sampler.write(t, cloud);
@@ -295,6 +299,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   long lastCheckpointStep = resumed ? solver.stepCount() : -1;
   auto writeCheckpointNow = [&](const std::string& why) {
     const auto carried = solver.carriedState(); // (collective in a decomposed run)
+    current();
     if (!root) return;
     const auto start = std::chrono::steady_clock::now();
     steplog.flush();
@@ -338,10 +343,11 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   while (solver.time() < tEnd - 1e-12 * std::max(1.0, std::abs(tEnd))) {
     const auto ts = std::chrono::steady_clock::now();
     StepInfo info = solver.step();
-    gatherCloud();
+    stale = decomposed;
     st.total += info.timings;
     ++stepsRun;
     neighbourSearches += info.neighbourSearch;
+    if (!probes.empty()) current();
     if (root) probes.sample(info.time, cloud, isFluid);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     steplog << info.step << ',' << info.time << ',' << info.dt << ',' << info.kineticEnergy << ',' << info.maxSpeed << ','
@@ -350,9 +356,10 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     if (freeSurface) steplog << ',' << std::setprecision(10) << info.fluidVolume << std::setprecision(6);
     steplog << '\n';
 
-    HealthVerdict health;
-    if (root) health = checkHealth<D>(cloud, isFluid, s.domain, info, limits);
-    if (comm.any(!health.healthy())) {
+    HealthVerdict health; // (a decomposed run: each rank's own particles, the whole cloud's on the root when any fails)
+    if constexpr (decomposed) health = solver.checkHealth(cloud, s.domain, info, limits);
+    else health = checkHealth<D>(cloud, isFluid, s.domain, info, limits);
+    if (!health.healthy()) {
       if (!root) throw UserError("stopped: the health check on rank 0 failed");
       steplog.flush();
       auto& flag = cloud.scalar("offending");
@@ -420,6 +427,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     std::error_code ec;
     fs::remove(stopFilePath(c.dir), ec);
   }
+  current(); // (the final output and the deviations read the whole cloud; only the root knows what it wrote)
   // A final output that is not on the write schedule comes after the checkpoint: a continued run does not have it.
   if (vtk.collection().entries().empty() || vtk.collection().entries().back().first < solver.time() - 1e-12)
     output(solver.time());

@@ -83,8 +83,9 @@ template <int D> struct IsphSolver<D>::Impl {
 
 template <int D>
 IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<D>& cloud, Boundaries<D> boundaries,
-                          const Halo<D>* halo)
+                          const Halo<D>* halo, std::unique_ptr<DistributedPressureSolver>* pressure)
     : impl_(std::make_unique<Impl>()), s_(std::move(s)), cloud_(cloud), boundaries_(std::move(boundaries)), halo_(halo) {
+  SPH_CHECK(!halo == !pressure, "a decomposed run's solver needs both the halo and the distributed pressure solve");
   SPH_CHECK(!halo || halo->owned() + halo->copies() == cloud.size(), "halo of " << (halo ? halo->owned() + halo->copies() : 0)
                                                                           << " particles for a cloud of " << cloud.size());
   impl_->state.halo = halo;
@@ -124,14 +125,24 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
   if (pv.flag("freeSurface.enabled")) cloud_.scalar(kFreeSurfaceField);
   if (!impl_->state.ppeLaplacian->rowModelNames().empty()) cloud_.scalar(kLaplacianModelField);
   impl_->state.pressureGuess = cloud_.scalar("pressure");
-  impl_->state.preconditioner = makePressurePreconditioner(pv.choice("ppe.preconditioner"), cloud_.size(), D);
+  // the PPE's preconditioner and Krylov solver; auto chooses by the number of particles over all ranks
+  const Communicator& ranks = impl_->state.ranks();
+  const Index unknowns = halo ? Index(ranks.sum((long long)halo->owned())) : cloud_.size();
+  const std::string preconditioner = resolvePressurePreconditioner(pv.choice("ppe.preconditioner"), unknowns, D);
   KrylovSolver krylov = KrylovSolver::Auto;
   SPH_CHECK(parseKrylovSolver(pv.choice("ppe.solver"), krylov), "ppe.solver " << pv.choice("ppe.solver"));
-  gmres_ = resolveKrylovSolver(krylov, impl_->state.preconditioner->name()) == KrylovSolver::Gmres;
+  gmres_ = resolveKrylovSolver(krylov, preconditioner) == KrylovSolver::Gmres;
+  if (halo) {
+    if (!*pressure)
+      *pressure = std::make_unique<DistributedPressureSolver>(ranks, preconditioner, gmres_, int(pv.integer("ppe.restart")));
+    impl_->state.distributedPressure = pressure->get();
+  } else {
+    impl_->state.preconditioner = makePressurePreconditioner(preconditioner, unknowns, D);
+  }
   // the step's modules: every registered one the scene needs, in their order
   // (every rank runs the same modules: a rank without walls of its own still has the walls module of the scene)
-  const Communicator& ranks = impl_->state.ranks();
-  StepScene<D> scene{s_, ranks.any(!impl_->state.walls.empty()), {}, impl_->state.preconditioner->name(), gmres_, ranks.size()};
+  StepScene<D> scene{s_, ranks.any(!impl_->state.walls.empty()), {}, preconditioner, gmres_, ranks.size(),
+                     impl_->state.distributedPressure};
   for (size_t j = 0; j < boundaries_.models.size(); ++j)
     scene.wallModels.push_back((j < boundaries_.names.size() ? boundaries_.names[j] : std::to_string(j)) + ": " +
                                std::to_string(ranks.sum((long long)impl_->state.wallPoints[j].size())));
@@ -282,8 +293,10 @@ template <int D> void IsphSolver<D>::setCarriedState(const CarriedState& st) {
   impl_->state.pressureGuess = st.pressureGuess;
   impl_->state.lastPressure = st.lastPressure;
   impl_->state.lastDt = st.lastDt;
-  // no preconditioner has been computed in this process: the next step must rebuild it
-  impl_->state.preconditionerAge = std::max<long>(st.preconditionerAge, s_.ppePreconditionerInterval);
+  // a new solver has no preconditioner of its own: the next step must set one up, unless a decomposed run's
+  // distributed solve keeps one (on the same rows: see the constructor)
+  const bool kept = impl_->state.distributedPressure && impl_->state.distributedPressure->ready();
+  impl_->state.preconditionerAge = kept ? st.preconditionerAge : std::max<long>(st.preconditionerAge, s_.ppePreconditionerInterval);
   impl_->state.preconditionerIterations = st.preconditionerIterations;
 }
 

@@ -8,16 +8,23 @@
 //      2 |x - b| plus R, plus h/2 for the motion within a step. Only the own rows are computed, the copies are
 //      exchanged between the step's parts, and the pressure is solved as one system with hypre
 //      (sph/linalg/DistributedPressureSolve.hpp);
-//   2. keeps its own particles, and sends those that left its region to the region's rank; when the largest rank
-//      holds more than decomposition.imbalance times the mean, the regions are cut anew;
+//   2. keeps its own particles. When the next step sets the PPE preconditioner up anew (every
+//      ppePreconditionerInterval steps, or after the iterations doubled), it sends those that left its region to
+//      the region's rank, and when the largest rank holds more than decomposition.imbalance times the mean, the
+//      regions are cut anew. In between the particles keep their ranks (the halo follows the bounding box of a
+//      rank's own particles, wherever they went), so the PPE's rows keep their numbers and the distributed
+//      solve reuses its preconditioner's set-up, as a single rank does;
 //   3. prepares the next step's working cloud, halo and solver (so that the scene's modules, reference velocity
 //      and row models are there to ask before the first step).
-// Output, probes, the health check and checkpoints work on the whole cloud, gathered on the root after every step
-// (gather()); a checkpoint so holds every particle in the case's order and restarts on any number of ranks.
+// Every rank checks the health of its own particles after each step (checkHealth); output, probes and
+// checkpoints work on the whole cloud, gathered on the root when they need it (gather()), and so does the health
+// verdict of a step that failed somewhere. A checkpoint so holds every particle in the case's order and restarts
+// on any number of ranks.
 #pragma once
 #include "sph/parallel/Communicator.hpp"
 #include "sph/parallel/Partition.hpp"
 #include "sph/plugin/Registry.hpp"
+#include "sph/solver/HealthGuard.hpp"
 #include "sph/solver/IsphSolver.hpp"
 
 #include <functional>
@@ -34,9 +41,13 @@ public:
                    BoundaryFactory boundaries, const Communicator& comm);
   ~DecomposedSolver();
 
-  // One step on every rank (collective). neighbourCount and truncatedSupport of the result are in the case's
-  // order on the root (for the health check), empty elsewhere.
+  // One step on every rank (collective). Its neighbour counts are this rank's (see checkHealth).
   StepInfo step();
+  // Collective: the health check of the last step (sph/solver/HealthGuard.hpp), each rank's on its own particles.
+  // When any fails, `global` is gathered and the root's verdict is the one-rank verdict of the whole cloud; every
+  // rank's verdict is unhealthy then.
+  HealthVerdict checkHealth(ParticleCloud<D>& global, const Box<D>& domain, const StepInfo& info,
+                            const HealthLimits& limits) const;
   // The root's `global` takes every particle's fields (collective; the other ranks' is left alone).
   void gather(ParticleCloud<D>& global) const;
 
@@ -46,13 +57,14 @@ public:
   const std::vector<char>& isFluid() const { return isFluid_; } // the case's order
   std::vector<std::string> activeModules() const { return solver_->activeModules(); }
   bool runs(const std::string& module) const { return solver_->runs(module); }
+  bool usesGmres() const { return solver_->usesGmres(); }
   std::vector<std::string> ppeLaplacianRowModels() const { return solver_->ppeLaplacianRowModels(); }
   double referenceVelocity() const { return solver_->referenceVelocity(); } // (over all ranks)
   double kineticEnergy() const { return solver_->kineticEnergy(); }         // (collective)
   // Collective: the root's holds the warm start in the case's order; setCarriedState takes one in that order.
   CarriedState carriedState() const;
   void setCarriedState(const CarriedState& state);
-  bool preconditionerRebuildDue() const { return true; } // the distributed solve sets its preconditioner up every step
+  bool preconditionerRebuildDue() const { return solver_->preconditionerRebuildDue(); }
   double haloDepth() const { return depth_; }
   // Collective: per rank, its particles and copies in the last step and the mean bytes and messages it sent per
   // step; and the regions' cuts so far (one line each, for the log).
@@ -67,13 +79,15 @@ private:
   BoundaryFactory boundaries_;
   Communicator comm_;
   Partition<D> partition_;
-  ParticleCloud<D> own_; // with the fields globalIndex, pressureGuess, lastPressure
+  ParticleCloud<D> own_; // with the fields globalIndex, pressureGuess, lastPressure, neighbourCount (last step's)
   std::vector<char> isFluid_;
   ParticleCloud<D> local_; // the next step's working cloud, its halo and solver
   std::unique_ptr<Halo<D>> halo_;
   std::unique_ptr<IsphSolver<D>> solver_;
+  std::unique_ptr<DistributedPressureSolver> pressure_; // kept across steps with its preconditioner's set-up
   double depth_ = 0, time_ = 0, lastDt_ = 0, imbalance_ = 1.1;
-  long step_ = 0;
+  long step_ = 0, preconditionerAge_ = 1 << 30;
+  int preconditionerIterations_ = 0;
   long long bytes_ = 0, messages_ = 0, steps_ = 0; // sent by this rank in the steps of this process
 };
 

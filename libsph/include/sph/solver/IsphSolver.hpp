@@ -43,6 +43,7 @@
 #include "sph/core/Parameters.hpp"
 #include "sph/operators/Operator.hpp"
 #include "sph/plugin/Registry.hpp"
+#include "sph/linalg/DistributedPressureSolver.hpp"
 #include "sph/linalg/KrylovSolver.hpp"
 #include "sph/parallel/Halo.hpp"
 
@@ -135,8 +136,12 @@ public:
   // particles first; only their rows are computed, the copies take their owners' values between the parts of the
   // step, the pressure is solved as one distributed system, and the step's statistics (dt, maxima, energy) are
   // over all ranks. Null: a single rank.
+  // pressure (with a halo): the distributed PPE solve, held by the caller so that its preconditioner's set-up
+  // outlives this solver; an empty one is made here (the preconditioner and Krylov solver the settings name).
+  // Between steps, a solver that takes a kept set-up (setCarriedState) must be on the same particles per rank in
+  // the same order, own particles first; after they moved between ranks, the caller invalidates it.
   IsphSolver(const Registry& registry, IsphSettings<D> settings, ParticleCloud<D>& cloud, Boundaries<D> boundaries,
-             const Halo<D>* halo = nullptr);
+             const Halo<D>* halo = nullptr, std::unique_ptr<DistributedPressureSolver>* pressure = nullptr);
   ~IsphSolver();
 
   StepInfo step();

@@ -51,6 +51,7 @@ template <int D> struct SolverState {
   // One rank of a decomposed run (null: a single rank): own[k] for the particles this rank computes (cell order;
   // the others are copies, sph/parallel/Halo.hpp), rows = fluid and own (the rows of the neighbour search).
   const Halo<D>* halo = nullptr;
+  DistributedPressureSolver* distributedPressure = nullptr; // its PPE solve (kept by the caller across steps)
   std::vector<char> own, rows;
   bool owns(Index k) const { return own.empty() || own[size_t(k)]; }
   // The ranks the step's sums and maxima run over (a single rank's return their argument).
@@ -144,6 +145,7 @@ template <int D> struct StepScene {
   std::string preconditioner; // the PPE preconditioner's name
   bool gmres = false;         // the PPE solver is GMRES (else BiCGSTAB)
   int ranks = 1;              // ranks of a decomposed run (the PPE is solved by hypre across them)
+  const DistributedPressureSolver* distributedPressure = nullptr; // that solve (null on a single rank)
 };
 
 template <int D> using StepModuleFactory = std::function<std::unique_ptr<StepModule<D>>(const StepScene<D>&)>;

@@ -8,7 +8,7 @@
 #include "sph/linalg/Bicgstab.hpp"
 #include "sph/linalg/Gmres.hpp"
 #include "sph/linalg/KrylovSolver.hpp"
-#include "sph/linalg/DistributedPressureSolve.hpp"
+#include "sph/linalg/DistributedPressureSolver.hpp"
 #include "sph/solver/StepModule.hpp"
 
 #include <algorithm>
@@ -23,16 +23,21 @@ struct ConstrainedOperator {
   const Eigen::VectorXd& w;
   const Eigen::VectorXd& s;
   double c;
+  // A decomposed run: w . x is summed over the ranks, and only the rows of own particles are computed (the
+  // others' y is zero).
+  const Communicator& ranks = Communicator::single();
+  const std::vector<char>* own = nullptr;
   Eigen::Index rows() const { return A.rows(); }
   void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
     const Index n = A.rows();
     y.resize(n);
-    const double cwx = c * bicgstab_detail::dot(w, x);
+    const double cwx = c * ranks.sum(bicgstab_detail::dot(w, x));
     const int* outer = A.outerIndexPtr();
     const int* inner = A.innerIndexPtr();
     const double* value = A.valuePtr();
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
+      if (own && !(*own)[size_t(i)]) { y[i] = 0; continue; }
       y[i] = interleavedSum(outer[i], outer[i + 1], [&](int q) { return value[q] * x[inner[q]]; }) + cwx * s[i];
     }
   }
@@ -196,50 +201,60 @@ void scatter(const Eigen::VectorXd& v, const std::vector<Index>& order, Eigen::V
 
 } // namespace
 
-// The system of one rank of a decomposed run handed to hypre as this rank's rows of one distributed system
-// (sph/linalg/DistributedPressureSolve.hpp): the own rows, numbered after the rows of the lower ranks; a column
-// of a copy takes its owner's number. x: the guess on entry, the solution on the own rows on return (the
-// copies' rows are the caller's to exchange).
+// The system of one rank of a decomposed run solved as one distributed system
+// (sph/linalg/DistributedPressureSolver.hpp): the own rows, each numbered by its particle's place in the caller's
+// order (the own particles come first there) after the rows of the lower ranks, so that the numbers stay while
+// the particles keep their ranks and the preconditioner's set-up can be reused. The product is the rows' own
+// (Ac, with w . x summed over the ranks) after the copies took their owners' values of x. refresh: the
+// preconditioner is set up on these rows, where a column of a copy takes its owner's number. x: the guess on
+// entry, the solution on the own rows on return (the copies' rows are the caller's to exchange).
 template <int D>
-DistributedSolveResult solveAcrossRanks(const StepState<D>& st, const PpeSystem& sys, Eigen::VectorXd& x, double tolerance,
-                                        int maxIterations, int restart) {
+DistributedSolveResult solveAcrossRanks(const StepState<D>& st, const PpeSystem& sys, const ConstrainedOperator& Ac,
+                                        Eigen::VectorXd& x, double tolerance, int maxIterations, bool refresh) {
   const auto& sv = st.solver;
-  const Communicator& comm = sv.halo->comm();
-  const Index n = st.n;
-  std::vector<Index> own;
-  for (Index k = 0; k < n; ++k)
-    if (sv.owns(k)) own.push_back(k);
-  const auto counts = comm.allGather((long long)own.size());
-  DistributedRows rows;
+  const Communicator& comm = sv.ranks();
+  const Index n = st.n, m = sv.halo->owned();
+  const auto counts = comm.allGather((long long)m);
+  long long first = 0, total = 0;
   for (int q = 0; q < comm.size(); ++q) {
-    if (q < comm.rank()) rows.first += counts[size_t(q)];
-    rows.total += counts[size_t(q)];
+    if (q < comm.rank()) first += counts[size_t(q)];
+    total += counts[size_t(q)];
   }
-  Eigen::VectorXd number = Eigen::VectorXd::Constant(n, -1.0);
-  for (size_t r = 0; r < own.size(); ++r) number[own[r]] = double(rows.first + (long long)r);
-  st.exchange(number);
-  const int* outer = sys.A.outerIndexPtr();
-  const int* inner = sys.A.innerIndexPtr();
-  const double* value = sys.A.valuePtr();
-  const Index m = Index(own.size());
-  rows.outer.assign(1, 0);
-  rows.b.resize(m), rows.w.resize(m), rows.s.resize(m);
-  Eigen::VectorXd guess(m);
-  for (Index r = 0; r < m; ++r) {
-    const Index k = own[size_t(r)];
-    for (int q = outer[k]; q < outer[k + 1]; ++q) {
-      const double column = number[inner[q]];
-      SPH_CHECK(column >= 0, "decomposed run: the row of particle " << k << " reaches beyond this rank's copies (halo too shallow)");
-      rows.column.push_back((long long)column);
-      rows.value.push_back(value[q]);
+  // the own particle of caller's index c < m is row first + c, in cell order sv.inverseOrder[c]
+  Eigen::VectorXd b(m), guess(m);
+  for (Index c = 0; c < m; ++c) b[c] = sys.b[sv.inverseOrder[size_t(c)]], guess[c] = x[sv.inverseOrder[size_t(c)]];
+  Eigen::VectorXd xk = Eigen::VectorXd::Zero(n), yk(n);
+  auto product = [&](const double* xs, double* ys) {
+    for (Index c = 0; c < m; ++c) xk[sv.inverseOrder[size_t(c)]] = xs[c];
+    st.exchange(xk);
+    Ac.apply(xk, yk);
+    for (Index c = 0; c < m; ++c) ys[c] = yk[sv.inverseOrder[size_t(c)]];
+  };
+  DistributedRows rows;
+  if (refresh) {
+    rows.first = first, rows.total = total;
+    Eigen::VectorXd number = Eigen::VectorXd::Constant(n, -1.0);
+    for (Index c = 0; c < m; ++c) number[sv.inverseOrder[size_t(c)]] = double(first + c);
+    st.exchange(number);
+    const int* outer = sys.A.outerIndexPtr();
+    const int* inner = sys.A.innerIndexPtr();
+    const double* value = sys.A.valuePtr();
+    rows.outer.assign(1, 0);
+    for (Index k = 0; k < n; ++k) { // (cell order: the block preconditioners' rows in the one-rank order)
+      if (!sv.owns(k)) continue;
+      rows.row.push_back((long long)number[k]);
+      for (int q = outer[k]; q < outer[k + 1]; ++q) {
+        const double column = number[inner[q]];
+        SPH_CHECK(column >= 0, "decomposed run: the row of particle " << k << " reaches beyond this rank's copies (halo too shallow)");
+        rows.column.push_back((long long)column);
+        rows.value.push_back(value[q]);
+      }
+      rows.outer.push_back(int(rows.column.size()));
     }
-    rows.outer.push_back(int(rows.column.size()));
-    rows.b[r] = sys.b[k], rows.w[r] = sys.w[k], rows.s[r] = sys.rowSign[k] * sys.constraint;
-    guess[r] = x[k];
   }
-  rows.c = sys.constraint != 0 ? 1.0 : 0.0;
-  const DistributedSolveResult result = solveDistributedPressure(comm, rows, guess, tolerance, maxIterations, restart);
-  for (Index r = 0; r < m; ++r) x[own[size_t(r)]] = guess[r];
+  const DistributedSolveResult result =
+      sv.distributedPressure->solve(product, first, total, b, guess, tolerance, maxIterations, refresh ? &rows : nullptr);
+  for (Index c = 0; c < m; ++c) x[sv.inverseOrder[size_t(c)]] = guess[c];
   return result;
 }
 
@@ -287,10 +302,10 @@ public:
     warmStart_ = w == "previous" ? WarmStart::Previous : w == "average" ? WarmStart::Average : WarmStart::Extrapolated;
     theta_ = p.number("projectionTheta");
     gmres_ = scene.gmres;
-    text_ = scene.ranks > 1 ? "ppe(hypre GMRES(" + std::to_string(restart_) + ")+BoomerAMG, " + std::to_string(scene.ranks) +
-                                  " ranks), projection"
-                            : std::string("ppe(") + (gmres_ ? "GMRES(" + std::to_string(restart_) + ")" : std::string("BiCGSTAB")) +
-                                  "+" + scene.preconditioner + "), projection";
+    text_ = scene.distributedPressure
+                ? "ppe(" + scene.distributedPressure->describe() + ", " + std::to_string(scene.ranks) + " ranks), projection"
+                : std::string("ppe(") + (gmres_ ? "GMRES(" + std::to_string(restart_) + ")" : std::string("BiCGSTAB")) + "+" +
+                      scene.preconditioner + "), projection";
   }
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) { return std::make_unique<PressureProjection>(scene); }
   std::string describe() const override { return text_; }
@@ -359,12 +374,8 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
                                     X.volume, SurfaceRows<D>(st.surface, grad), [&](Index i) { return im.owns(i); },
                                     [&](double v) { return st.sumOverRanks(v); });
   const Eigen::VectorXd& b = sys.b;
-  const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.constraint};
+  const ConstrainedOperator Ac{sys.A, sys.w, sys.rowSign, sys.constraint, im.ranks(), im.halo ? &im.own : nullptr};
   st.split("ppeAssembly");
-  // BiCGSTAB (sph/linalg/Bicgstab.hpp) or GMRES (Gmres.hpp) with a preconditioner (ilu0, ilut or amg, PressurePreconditioner.hpp) that is
-  // reused for several steps: the particles move by a fraction of dx per step, so an earlier step's
-  // preconditioner stays a good one. It is refreshed every ppePreconditionerInterval steps, or when the
-  // iteration count doubles.
   // The warm start is kept in the caller's order (like the checkpointed state), and taken into cell order here.
   if (im.pressureGuess.size() != n) im.pressureGuess = Eigen::VectorXd::Zero(n);
   Eigen::VectorXd guess = im.pressureGuess;
@@ -385,42 +396,44 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   if (!std::isfinite(bNorm)) { // a non-finite right-hand side (a blown-up predictor) is a failed solve, not a zero one
     info.ppeConverged = false;
     info.ppeResidual = bNorm;
-  } else if (im.halo) { // a decomposed run: one distributed system (hypre)
-    const auto r = solveAcrossRanks(st, sys, pn, tolerance_, maxIterations_, restart_);
-    info.ppeIterations = r.iterations;
-    info.ppeResidual = r.residual;
-    info.ppeConverged = r.converged || r.residual <= 10 * tolerance_;
   } else if (bNorm > 0) {
-    auto solveOnce = [&](Eigen::VectorXd& x) {
+    // BiCGSTAB (sph/linalg/Bicgstab.hpp) or GMRES (Gmres.hpp) with a preconditioner (ilu0, ilut or amg,
+    // PressurePreconditioner.hpp), or on several ranks hypre's (DistributedPressureSolver.hpp), whose set-up is
+    // reused for several steps: the particles move by a fraction of dx per step, so an earlier step's
+    // preconditioner stays a good one. It is refreshed every ppePreconditionerInterval steps, when the
+    // iteration count doubles, or on several ranks when particles changed ranks (the rows were renumbered).
+    struct Outcome {
+      bool converged;
+      int iterations;
+      double residual; // (< 0: not measured by the solve)
+    };
+    auto solveOnce = [&](Eigen::VectorXd& x, bool refresh) -> Outcome {
+      if (im.halo) {
+        const auto r = solveAcrossRanks(st, sys, Ac, x, tolerance_, maxIterations_, refresh);
+        return {r.converged || r.residual <= 10 * tolerance_, r.iterations, r.residual};
+      }
+      if (refresh) im.preconditioner->compute(sys.A);
+      else im.preconditioner->useMatrix(sys.A);
       const BicgstabResult r = gmres_ ? gmres(Ac, b, x, *im.preconditioner, maxIterations_, tolerance_, restart_)
                                       : bicgstab(Ac, b, x, *im.preconditioner, maxIterations_, tolerance_);
-      return std::make_pair(r.converged, r.iterations);
+      return {r.converged, r.iterations, -1.0};
     };
-    bool fresh = false;
-    const bool scheduled = im.preconditionerAge >= s_.ppePreconditionerInterval;
-    if (scheduled) { // the schedule also renews the cell order (step 0)
-      im.preconditioner->compute(sys.A);
-      im.preconditionerAge = 0;
-      fresh = true;
-    } else {
-      im.preconditioner->useMatrix(sys.A);
-    }
-    auto [ok, iters] = solveOnce(pn);
-    if (!fresh && (!ok || iters > 2 * std::max(im.preconditionerIterations, 5))) { // stale: refresh, retry
-      im.preconditioner->compute(sys.A);
-      im.preconditionerAge = 0;
+    // the schedule also renews the cell order (step 0)
+    bool fresh = im.preconditionerAge >= s_.ppePreconditionerInterval || (im.halo && !im.distributedPressure->ready());
+    Outcome o = solveOnce(pn, fresh);
+    int iters = o.iterations;
+    if (!fresh && (!o.converged || iters > 2 * std::max(im.preconditionerIterations, 5))) { // stale: refresh, retry
       pn = guess;
-      const auto r = solveOnce(pn);
-      ok = r.first;
-      iters += r.second;
+      o = solveOnce(pn, true);
+      iters += o.iterations;
       fresh = true;
     }
-    im.preconditioner->releaseMatrix();
-    if (fresh) im.preconditionerIterations = iters;
+    if (fresh) im.preconditionerAge = 0, im.preconditionerIterations = iters;
+    if (!im.halo) im.preconditioner->releaseMatrix();
     ++im.preconditionerAge;
     info.ppeIterations = iters;
-    info.ppeResidual = (Ac * pn - b).norm() / bNorm;
-    info.ppeConverged = ok || info.ppeResidual <= 10 * tolerance_;
+    info.ppeResidual = o.residual >= 0 ? o.residual : (Ac * pn - b).norm() / bNorm;
+    info.ppeConverged = o.converged || info.ppeResidual <= 10 * tolerance_;
   } else {
     pn.setZero();
   }
