@@ -11,6 +11,7 @@
 #include <Eigen/SparseLU>
 
 #include <cmath>
+#include <map>
 #include <random>
 #include <set>
 
@@ -180,12 +181,13 @@ TEST(Halo, ExchangeGivesTheCopiesTheirOwnersValues) {
 // The 5-point Laplacian of an m x m periodic grid (rows sum to zero: singular) with the zero-mean rank-one term,
 // solved by hypre over the ranks, against Eigen's LU of the whole system on one rank.
 struct PeriodicGridSystem {
-  static constexpr int m = 40;
-  static constexpr long long N = (long long)m * m;
+  int m = 40;
+  long long N = 1600;
   Eigen::SparseMatrix<double, Eigen::RowMajor> A;
   Eigen::VectorXd b, w, s, exact;
   // skew: a non-symmetric row, as the PPE's are (an upwind-like skew added to the Laplacian)
-  explicit PeriodicGridSystem(double skew) {
+  // side: grid points per side (the exact solution is computed, by dense LU, up to 40)
+  explicit PeriodicGridSystem(double skew, int side = 40) : m(side), N((long long)side * side) {
     auto id = [&](int i, int j) { return (long long)((j + m) % m) * m + (i + m) % m; };
     b.resize(N), w = Eigen::VectorXd::Constant(N, 1.0 / double(N)), s = Eigen::VectorXd::Constant(N, 4.0);
     for (long long k = 0; k < N; ++k) b[k] = std::sin(0.3 * double(k)) + 0.1;
@@ -200,7 +202,7 @@ struct PeriodicGridSystem {
       }
     A.resize(N, N);
     A.setFromTriplets(t.begin(), t.end());
-    exact = (Eigen::MatrixXd(A) + s * w.transpose()).partialPivLu().solve(b);
+    if (m <= 40) exact = (Eigen::MatrixXd(A) + s * w.transpose()).partialPivLu().solve(b);
   }
   long long first(const Communicator& comm) const { return N * comm.rank() / comm.size(); }
   long long last(const Communicator& comm) const { return N * (comm.rank() + 1) / comm.size(); }
@@ -255,6 +257,37 @@ TEST(DistributedPressureSolver, EveryPreconditionerAndKrylovSolverMatchesTheWhol
       EXPECT_LT(sys.error(comm, x), 1e-7) << solver.describe() << ", iterations " << r.iterations;
       EXPECT_TRUE(solver.ready());
     }
+}
+
+// BoomerAMG's iteration count does not grow with the grid (what it is for), on any number of ranks: GMRES to
+// 1e-8 on the 5-point test system at 40^2 .. 320^2 (measured 19-20 with amg, 10-11 with amgStandard, on 1 and 2
+// ranks). Negative control: block-Jacobi ilu0 at 40^2 and 160^2, whose count grows with the grid (86 to 1147
+// on 1 rank, 107 to 1262 on 2).
+TEST(DistributedPressureSolver, BoomerAmgIterationsStayFlatWithTheGrid) {
+  const Communicator comm = Communicator::world();
+  std::map<std::string, std::vector<int>> iterations;
+  for (const int side : {40, 80, 160, 320}) {
+    const PeriodicGridSystem sys(0.2, side);
+    const DistributedRows rows = sys.rows(comm);
+    for (const std::string pc : {"amg", "amgStandard", "ilu0"}) {
+      if (pc == "ilu0" && (side == 80 || side == 320)) continue;
+      DistributedPressureSolver solver(comm, pc, true, 30);
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(rows.outer.size() - 1);
+      const DistributedSolveResult r =
+          solver.solve(sys.product(comm, 1.0), rows.first, rows.total, sys.ownB(comm), x, 1e-8, 2000, &rows);
+      EXPECT_TRUE(r.converged) << pc << " at " << side << "^2";
+      iterations[pc].push_back(r.iterations);
+    }
+  }
+  for (const auto& [pc, its] : iterations) {
+    if (comm.root()) {
+      std::cout << pc << " iterations at 40^2 .. 320^2:";
+      for (int k : its) std::cout << " " << k;
+      std::cout << "\n";
+    }
+    if (pc == "ilu0") EXPECT_GT(its.back(), 5 * its.front());
+    else EXPECT_LE(*std::max_element(its.begin(), its.end()), pc == "amg" ? 25 : 15) << pc;
+  }
 }
 
 // A set-up kept for a later system on the same rows (values changed) still solves that system exactly; a solve

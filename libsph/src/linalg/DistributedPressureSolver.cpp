@@ -116,6 +116,11 @@ struct DistributedPressureSolver::Impl {
       HYPRE_BoomerAMGSetMaxIter(amg, 1);
       HYPRE_BoomerAMGSetTol(amg, 0.0);
       HYPRE_BoomerAMGSetAggNumLevels(amg, aggressive ? 1 : 0);
+      // the sweeps of libsph's one-rank cycle (hypre's defaults, named): forward hybrid l1-Gauss-Seidel down,
+      // backward up, Gaussian elimination on the coarsest level
+      HYPRE_BoomerAMGSetCycleRelaxType(amg, 13, 1);
+      HYPRE_BoomerAMGSetCycleRelaxType(amg, 14, 2);
+      HYPRE_BoomerAMGSetCycleRelaxType(amg, 9, 3);
       HYPRE_BoomerAMGSetup(amg, M, reinterpret_cast<HYPRE_ParVector>(b), reinterpret_cast<HYPRE_ParVector>(x));
       hypre_ParVectorDestroy(b);
       hypre_ParVectorDestroy(x);
@@ -209,26 +214,23 @@ DistributedSolveResult DistributedPressureSolver::solve(const Product& product, 
   auto* data = reinterpret_cast<HYPRE_Solver>(&m);
   HYPRE_Int iterations = 0;
   if (m.gmres) {
-    // hypre's communication-optimal GMRES: classical Gram-Schmidt, twice, in one reduction per iteration (hypre's
-    // GMRES takes one per basis vector), the orthogonalisation of libsph's one-rank GMRES (sph/linalg/Gmres.hpp)
-    hypre_COGMRESFunctions* functions = hypre_COGMRESFunctionsCreate(
-        hypre_ParKrylovCAlloc, hypre_ParKrylovFree, Impl::commInfo, hypre_ParKrylovCreateVector,
-        hypre_ParKrylovCreateVectorArray, hypre_ParKrylovDestroyVector, Impl::matvecCreate, Impl::matvec,
-        Impl::matvecDestroy, hypre_ParKrylovInnerProd, hypre_ParKrylovMassInnerProd, hypre_ParKrylovMassDotpTwo,
-        hypre_ParKrylovCopyVector, hypre_ParKrylovClearVector, hypre_ParKrylovScaleVector, hypre_ParKrylovAxpy,
-        hypre_ParKrylovMassAxpy, Impl::precondSetup, Impl::precond);
-    auto solver = static_cast<HYPRE_Solver>(hypre_COGMRESCreate(functions));
-    HYPRE_COGMRESSetKDim(solver, m.restart);
-    HYPRE_COGMRESSetCGS(solver, 2);
-    HYPRE_COGMRESSetMaxIter(solver, maxIterations);
-    HYPRE_COGMRESSetTol(solver, tolerance);
-    HYPRE_COGMRESSetAbsoluteTol(solver, 0.0);
-    HYPRE_COGMRESSetPrecond(solver, reinterpret_cast<HYPRE_PtrToSolverFcn>(Impl::precond),
-                            reinterpret_cast<HYPRE_PtrToSolverFcn>(Impl::precondSetup), data);
-    HYPRE_COGMRESSetup(solver, matrix, reinterpret_cast<HYPRE_Vector>(b), reinterpret_cast<HYPRE_Vector>(xp));
-    HYPRE_COGMRESSolve(solver, matrix, reinterpret_cast<HYPRE_Vector>(b), reinterpret_cast<HYPRE_Vector>(xp));
-    HYPRE_COGMRESGetNumIterations(solver, &iterations);
-    hypre_COGMRESDestroy(solver);
+    // hypre's GMRES, modified Gram-Schmidt. (Its communication-optimal GMRES, classical Gram-Schmidt in one
+    // reduction per iteration, lost the basis's orthogonality here: with BoomerAMG on the 5-point test of
+    // tests/mpi/MpiTest.cpp it took 500+ iterations at 160^2 where this one takes 20.)
+    hypre_GMRESFunctions* functions = hypre_GMRESFunctionsCreate(
+        hypre_ParKrylovCAlloc, hypre_ParKrylovFree, Impl::commInfo, hypre_ParKrylovCreateVector, hypre_ParKrylovCreateVectorArray,
+        hypre_ParKrylovDestroyVector, Impl::matvecCreate, Impl::matvec, Impl::matvecDestroy, hypre_ParKrylovInnerProd, hypre_ParKrylovCopyVector,
+        hypre_ParKrylovClearVector, hypre_ParKrylovScaleVector, hypre_ParKrylovAxpy, Impl::precondSetup, Impl::precond);
+    auto solver = static_cast<HYPRE_Solver>(hypre_GMRESCreate(functions));
+    HYPRE_GMRESSetKDim(solver, m.restart);
+    HYPRE_GMRESSetMaxIter(solver, maxIterations);
+    HYPRE_GMRESSetTol(solver, tolerance);
+    HYPRE_GMRESSetAbsoluteTol(solver, 0.0);
+    HYPRE_GMRESSetPrecond(solver, reinterpret_cast<HYPRE_PtrToSolverFcn>(Impl::precond), reinterpret_cast<HYPRE_PtrToSolverFcn>(Impl::precondSetup), data);
+    HYPRE_GMRESSetup(solver, matrix, reinterpret_cast<HYPRE_Vector>(b), reinterpret_cast<HYPRE_Vector>(xp));
+    HYPRE_GMRESSolve(solver, matrix, reinterpret_cast<HYPRE_Vector>(b), reinterpret_cast<HYPRE_Vector>(xp));
+    HYPRE_GMRESGetNumIterations(solver, &iterations);
+    hypre_GMRESDestroy(solver);
   } else {
     hypre_BiCGSTABFunctions* functions = hypre_BiCGSTABFunctionsCreate(
         hypre_ParKrylovCreateVector, hypre_ParKrylovDestroyVector, Impl::matvecCreate, Impl::matvec, Impl::matvecDestroy,

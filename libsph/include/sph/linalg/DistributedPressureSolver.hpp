@@ -1,5 +1,5 @@
 // The pressure Poisson equation of a decomposed run as one distributed system, solved by hypre's Krylov solvers
-// (communication-optimal GMRES or BiCGSTAB) on hypre's parallel vectors.
+// (GMRES or BiCGSTAB) on hypre's parallel vectors.
 //
 // The system is the single-rank one (sph/solver/modules/PressureProjection.cpp, step 5 of IsphSolver.hpp):
 // (A + c s w^T) x = b, A sparse with rows summing to zero, the rank-one term its zero-mean constraint. The caller
