@@ -591,7 +591,13 @@ template <int D> void benchIsph(const Options& o, const Registry& reg, double si
               {"cpu_sys_per_wall", fmt((s1 - s0) / total, 3)},
               {"minor_faults_per_step", fmt(faults / steps)}})
       extra.push_back(std::move(kv));
-    if (comm.distributed()) extra.emplace_back("ranks", std::to_string(comm.size()));
+    if constexpr (std::is_same_v<std::decay_t<decltype(solver)>, DecomposedSolver<D>>) {
+      // the halo of the busiest rank: copies, and bytes and messages sent per step (halo and exchanges)
+      extra.emplace_back("ranks", std::to_string(comm.size()));
+      extra.emplace_back("halo_copies_max", std::to_string(comm.max(double(solver.copies()))));
+      extra.emplace_back("halo_bytes_per_step_max", fmt(comm.max(solver.bytesPerStep())));
+      extra.emplace_back("halo_messages_per_step_max", fmt(comm.max(solver.messagesPerStep())));
+    }
     const std::string ranks = comm.distributed() ? "/" + std::to_string(comm.size()) + "ranks" : "";
     res.add({"isph", D, n, t, "TaylorGreen/" + pc + (solver.usesGmres() ? "/gmres" : "") + toleranceTag + ranks, mean,
              mean / double(n) * 1e6, std::move(extra)});

@@ -154,6 +154,43 @@ TEST(Halo, CopiesCompleteEveryOwnNeighbourhood) {
   EXPECT_GT(incomplete(0.5 * radius), 0); // negative control
 }
 
+// Particles that crossed a periodic face keep their rank (between re-partitions): the halo stays complete, and
+// as small as for the regions (a rank's box is the shortest periodic interval around its particles, not their
+// plain extremes, which would span the whole box and copy every particle).
+TEST(Halo, StaysCompleteAndSmallWhenParticlesCrossedAPeriodicFace) {
+  const Communicator comm = Communicator::world();
+  const ParticleCloud<2> all = lattice(40, 0.3);
+  Partition<2> partition(comm);
+  const ParticleCloud<2> own = balancedShare(comm, all, partition);
+  ParticleCloud<2> shifted = own; // the whole flow moved by 0.3 along x and y, no migration
+  for (Index i = 0; i < shifted.size(); ++i)
+    for (int d = 0; d < 2; ++d) shifted.position(i, d) = std::fmod(shifted.position(i, d) + 0.3, 1.0);
+  ParticleCloud<2> all2 = all;
+  for (Index i = 0; i < all2.size(); ++i)
+    for (int d = 0; d < 2; ++d) all2.position(i, d) = std::fmod(all2.position(i, d) + 0.3, 1.0);
+  const Box<2> box = periodicBox();
+  NeighbourSettings ns;
+  ns.h = 1.3 / 40;
+  const double radius = 2 * ns.h;
+  const NeighbourList<2> global = buildNeighbourList(all2, box, ns);
+  ParticleCloud<2> before, local;
+  const Halo<2> unshifted(comm, own, box, radius, before);
+  const Halo<2> halo(comm, shifted, box, radius, local);
+  const NeighbourList<2> nl = buildNeighbourList(local, box, ns);
+  const auto& gi = local.scalar("globalIndex");
+  long long bad = 0;
+  for (Index i = 0; i < halo.owned(); ++i) {
+    std::set<Index> mine, whole;
+    for (Index q = nl.begin(i); q < nl.end(i); ++q) mine.insert(Index(gi[nl.neighbour[size_t(q)]]));
+    const Index g = Index(gi[i]);
+    for (Index q = global.begin(g); q < global.end(g); ++q) whole.insert(global.neighbour[size_t(q)]);
+    bad += mine != whole;
+  }
+  EXPECT_EQ(comm.sum(bad), 0);
+  EXPECT_EQ(comm.sum((long long)halo.copies()), comm.sum((long long)unshifted.copies()));
+  EXPECT_LT(comm.sum((long long)halo.copies()), all.size() / 2);
+}
+
 TEST(Halo, ExchangeGivesTheCopiesTheirOwnersValues) {
   const Communicator comm = Communicator::world();
   const ParticleCloud<2> all = lattice(30, 0.2);
@@ -251,7 +288,7 @@ TEST(DistributedPressureSolver, EveryPreconditionerAndKrylovSolverMatchesTheWhol
     for (const bool gmres : {true, false}) {
       DistributedPressureSolver solver(comm, pc, gmres, 30);
       Eigen::VectorXd x = Eigen::VectorXd::Zero(rows.outer.size() - 1);
-      const DistributedSolveResult r = solver.solve(product, rows.first, rows.total, sys.ownB(comm), x, 1e-10, 2000, &rows);
+      const DistributedSolveResult r = solver.solve(product, rows.first, rows.total, sys.ownB(comm), x, 1e-10, 2000, &rows, true);
       EXPECT_TRUE(r.converged) << solver.describe();
       EXPECT_LE(r.residual, 1e-10) << solver.describe();
       EXPECT_LT(sys.error(comm, x), 1e-7) << solver.describe() << ", iterations " << r.iterations;
@@ -274,7 +311,7 @@ TEST(DistributedPressureSolver, BoomerAmgIterationsStayFlatWithTheGrid) {
       DistributedPressureSolver solver(comm, pc, true, 30);
       Eigen::VectorXd x = Eigen::VectorXd::Zero(rows.outer.size() - 1);
       const DistributedSolveResult r =
-          solver.solve(sys.product(comm, 1.0), rows.first, rows.total, sys.ownB(comm), x, 1e-8, 2000, &rows);
+          solver.solve(sys.product(comm, 1.0), rows.first, rows.total, sys.ownB(comm), x, 1e-8, 2000, &rows, true);
       EXPECT_TRUE(r.converged) << pc << " at " << side << "^2";
       iterations[pc].push_back(r.iterations);
     }
@@ -299,12 +336,13 @@ TEST(DistributedPressureSolver, ReusesItsSetUpForALaterMatrixOnTheSameRows) {
   for (const std::string pc : {"amg", "ilu0"}) {
     DistributedPressureSolver solver(comm, pc, true, 30);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(rows.outer.size() - 1);
-    EXPECT_THROW(solver.solve(first.product(comm, 1.0), rows.first, rows.total, first.ownB(comm), x, 1e-10, 500, nullptr),
+    EXPECT_THROW(solver.solve(first.product(comm, 1.0), rows.first, rows.total, first.ownB(comm), x, 1e-10, 500, &rows, false),
                  std::exception);
-    solver.solve(first.product(comm, 1.0), rows.first, rows.total, first.ownB(comm), x, 1e-10, 500, &rows);
+    solver.solve(first.product(comm, 1.0), rows.first, rows.total, first.ownB(comm), x, 1e-10, 500, &rows, true);
     x.setZero();
-    const DistributedSolveResult r =
-        solver.solve(later.product(comm, 1.0), rows.first, rows.total, later.ownB(comm), x, 1e-10, 500, nullptr);
+    const DistributedRows laterRows = later.rows(comm);
+    const DistributedSolveResult r = solver.solve(later.product(comm, 1.0), rows.first, rows.total, later.ownB(comm), x, 1e-10,
+                                                  500, solver.needsRows() ? &laterRows : nullptr, false);
     EXPECT_TRUE(r.converged) << pc;
     EXPECT_LT(later.error(comm, x), 1e-7) << pc;
     // negative control: the earlier system's solution is not this one's
@@ -321,7 +359,7 @@ TEST(DistributedPressureSolver, WithoutTheConstraintTheSolutionDiffers) {
   const DistributedRows rows = sys.rows(comm);
   DistributedPressureSolver solver(comm, "amg", true, 30);
   Eigen::VectorXd y = Eigen::VectorXd::Zero(rows.outer.size() - 1);
-  solver.solve(sys.product(comm, 0.0), rows.first, rows.total, sys.ownB(comm), y, 1e-10, 500, &rows);
+  solver.solve(sys.product(comm, 0.0), rows.first, rows.total, sys.ownB(comm), y, 1e-10, 500, &rows, true);
   EXPECT_GT(sys.error(comm, y), 1e-6);
 }
 

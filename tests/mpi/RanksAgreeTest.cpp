@@ -13,6 +13,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkXMLPPolyDataReader.h>
 #include <vtkXMLPolyDataReader.h>
 
 #include <algorithm>
@@ -46,17 +47,31 @@ Output lastOutput(const fs::path& dir) {
   const std::regex entry(R"re(timestep="([^"]+)"[^>]*file="([^"]+)")re");
   for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), entry); it != std::sregex_iterator(); ++it)
     if (std::stod((*it)[1]) > o.time) o.time = std::stod((*it)[1]), file = (*it)[2];
-  auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
-  reader->SetFileName((dir / "VTK" / file).string().c_str());
-  reader->Update();
-  vtkPolyData* d = reader->GetOutput();
-  for (vtkIdType i = 0; i < d->GetNumberOfPoints(); ++i) {
+  // one rank: a .vtp in the case's order; several: a .pvtp of pieces, each particle with its globalIndex
+  vtkPolyData* d = nullptr;
+  auto serial = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+  auto pieces = vtkSmartPointer<vtkXMLPPolyDataReader>::New();
+  if (fs::path(file).extension() == ".pvtp") {
+    pieces->SetFileName((dir / "VTK" / file).string().c_str());
+    pieces->Update();
+    d = pieces->GetOutput();
+  } else {
+    serial->SetFileName((dir / "VTK" / file).string().c_str());
+    serial->Update();
+    d = serial->GetOutput();
+  }
+  const vtkIdType n = d->GetNumberOfPoints();
+  vtkDataArray* index = d->GetPointData()->GetArray("globalIndex");
+  o.x.resize(size_t(3 * n)), o.u.resize(size_t(3 * n)), o.p.resize(size_t(n));
+  for (vtkIdType i = 0; i < n; ++i) {
+    const size_t k = index ? size_t(index->GetTuple1(i)) : size_t(i);
+    EXPECT_LT(k, size_t(n));
+    if (k >= size_t(n)) break;
     double q[3];
     d->GetPoint(i, q);
-    o.x.insert(o.x.end(), q, q + 3);
     const double* v = d->GetPointData()->GetArray("velocity")->GetTuple3(i);
-    o.u.insert(o.u.end(), v, v + 3);
-    o.p.push_back(d->GetPointData()->GetArray("pressure")->GetTuple1(i));
+    for (int c = 0; c < 3; ++c) o.x[3 * k + size_t(c)] = q[c], o.u[3 * k + size_t(c)] = v[c];
+    o.p[k] = d->GetPointData()->GetArray("pressure")->GetTuple1(i);
   }
   return o;
 }
@@ -122,6 +137,20 @@ TEST(RanksAgree, CavityRe100OnTwoRanks) {
     ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
   }
   const Difference d = difference(lastOutput(one), lastOutput(two), 0.02);
+  EXPECT_LT(d.velocity, 1e-6);
+  EXPECT_LT(d.pressure, 1e-6);
+  EXPECT_LT(d.position, 1e-5);
+}
+
+// 3D: the square duct (walls on four sides, periodic along x, a body force) to t = 0.5 at ppe.tolerance 1e-10.
+TEST(RanksAgree, Duct3DOnTwoRanks) {
+  const fs::path one = caseWithTolerance("ductPoiseuille3D", "duct1", "tolerance: 1.0e-6", "tolerance: 1.0e-10");
+  const fs::path two = caseWithTolerance("ductPoiseuille3D", "duct2", "tolerance: 1.0e-6", "tolerance: 1.0e-10");
+  for (const auto& [dir, ranks] : {std::pair{one, 1}, {two, 2}}) {
+    const RunResult r = run(dir, ranks, "-endTime 0.5");
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  }
+  const Difference d = difference(lastOutput(one), lastOutput(two), 0.0625);
   EXPECT_LT(d.velocity, 1e-6);
   EXPECT_LT(d.pressure, 1e-6);
   EXPECT_LT(d.position, 1e-5);

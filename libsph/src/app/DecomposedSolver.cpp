@@ -154,15 +154,20 @@ HealthVerdict DecomposedSolver<D>::checkHealth(ParticleCloud<D>& global, const B
   return verdict;
 }
 
+template <int D> Index DecomposedSolver<D>::copies() const { return halo_->copies(); }
+template <int D> double DecomposedSolver<D>::bytesPerStep() const { return double(bytes_) / double(std::max<long long>(steps_, 1)); }
+template <int D> double DecomposedSolver<D>::messagesPerStep() const {
+  return double(messages_) / double(std::max<long long>(steps_, 1));
+}
+
 template <int D> std::vector<std::string> DecomposedSolver<D>::trafficSummary() const {
   const auto own = comm_.allGather((long long)own_.size()), copies = comm_.allGather((long long)halo_->copies());
-  const auto bytes = comm_.allGather(bytes_), messages = comm_.allGather(messages_);
+  const auto bytes = comm_.allGather(bytesPerStep()), messages = comm_.allGather(messagesPerStep());
   std::vector<std::string> lines;
-  const double steps = double(std::max<long long>(steps_, 1));
   for (int r = 0; r < comm_.size(); ++r)
     lines.push_back("rank " + std::to_string(r) + ": " + std::to_string(own[size_t(r)]) + " particles, " +
-                    std::to_string(copies[size_t(r)]) + " copies; per step " + formatNumber(double(bytes[size_t(r)]) / steps) +
-                    " bytes in " + formatNumber(double(messages[size_t(r)]) / steps) + " messages (halo and exchanges)");
+                    std::to_string(copies[size_t(r)]) + " copies; per step " + formatNumber(bytes[size_t(r)]) +
+                    " bytes in " + formatNumber(messages[size_t(r)]) + " messages (halo and exchanges)");
   lines.push_back(std::to_string(partition_.balances()) + " cuts of the regions (decomposition.imbalance " + formatNumber(imbalance_) + ")");
   return lines;
 }

@@ -282,13 +282,23 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     }
   }
 
+  // A decomposed run writes pieces (one per rank, its own particles with their globalIndex, the index in the
+  // case) and a .pvtp listing them; the sample lines read the whole cloud.
   auto output = [&](double t) {
-    current();
-    if (!root) return;
-    vtk.write(t, cloud, fields);
-    sampler.write(t, cloud);
+    if constexpr (decomposed) {
+      std::vector<std::string> pieceFields = fields;
+      pieceFields.push_back("globalIndex");
+      vtk.writePieces(t, solver.ownParticles(), pieceFields, comm.rank(), comm.size(), [&](bool ok) { return !comm.any(!ok); });
+      if (!sampler.empty()) current();
+    } else if (root) {
+      vtk.write(t, cloud, fields);
+    }
+    if (root) sampler.write(t, cloud);
   };
-  if (resumed) { if (root) vtk.resume(st.vtkFiles, st.pvdEntries); } // the .pvd lists what the checkpoint's run had written
+  if (resumed) { // the .pvd lists what the checkpoint's run had written
+    if (root) vtk.resume(st.vtkFiles, st.pvdEntries);
+    else vtk.resumeNumbering(st.vtkFiles);
+  }
   else output(t0);
 
   // Checkpoints. One is due by schedule (controlDict.checkpoint.interval / steps), on a stop request and at the
@@ -427,9 +437,10 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     std::error_code ec;
     fs::remove(stopFilePath(c.dir), ec);
   }
-  current(); // (the final output and the deviations read the whole cloud; only the root knows what it wrote)
+  current(); // (the deviations read the whole cloud)
   // A final output that is not on the write schedule comes after the checkpoint: a continued run does not have it.
-  if (vtk.collection().entries().empty() || vtk.collection().entries().back().first < solver.time() - 1e-12)
+  // (Only the root keeps the .pvd: it decides for every rank.)
+  if (comm.any(root && (vtk.collection().entries().empty() || vtk.collection().entries().back().first < solver.time() - 1e-12)))
     output(solver.time());
   steplog.flush();
 

@@ -392,6 +392,61 @@ std::string VtkSeriesWriter<D>::write(double time, const ParticleCloud<D>& cloud
 }
 
 template <int D>
+std::string VtkSeriesWriter<D>::writePieces(double time, const ParticleCloud<D>& piece, const std::vector<std::string>& fields,
+                                            int rank, int ranks, const std::function<bool(bool)>& allWritten) {
+  char num[32];
+  std::snprintf(num, sizeof num, "%06ld", count_);
+  const std::string base = pvd_.baseName() + "_" + num;
+  auto pieceName = [&](int r) { return base + "_" + std::to_string(r) + ".vtp"; };
+  std::string why;
+  try {
+    writeVtp<D>((fs::path(pvd_.directory()) / pieceName(rank)).string(), piece, fields);
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  if (!allWritten(why.empty()))
+    throw UserError("cannot write the pieces of '" + base + ".pvtp'" + (why.empty() ? std::string(" (on another rank)") : ": " + why));
+  ++count_;
+  const std::string file = base + ".pvtp", path = (fs::path(pvd_.directory()) / file).string();
+  if (rank != 0) return path;
+  // the piece's arrays as writeVtp writes them: Float64 points (3 components), marker Int32, every field Float64
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream o(tmp, std::ios::trunc);
+    if (!o) throw UserError("cannot write '" + tmp + "'");
+    o << "<?xml version=\"1.0\"?>\n"
+         "<VTKFile type=\"PPolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+         "  <PPolyData GhostLevel=\"0\">\n"
+         "    <PPointData>\n"
+         "      <PDataArray type=\"Int32\" Name=\"marker\"/>\n"
+         "      <PDataArray type=\"Float64\" Name=\"volume\"/>\n";
+    std::vector<std::string> written;
+    for (const auto& f : fields)
+      if (f != "marker" && f != "volume" && std::find(written.begin(), written.end(), f) == written.end()) {
+        written.push_back(f);
+        o << "      <PDataArray type=\"Float64\" Name=\"" << xmlEscape(f) << "\" NumberOfComponents=\""
+          << (piece.hasVector(f) ? 3 : 1) << "\"/>\n";
+      }
+    o << "    </PPointData>\n"
+         "    <PPoints>\n"
+         "      <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n"
+         "    </PPoints>\n";
+    for (int r = 0; r < ranks; ++r) o << "    <Piece Source=\"" << xmlEscape(pieceName(r)) << "\"/>\n";
+    o << "  </PPolyData>\n"
+         "</VTKFile>\n";
+    o.close();
+    if (!o) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw UserError("cannot write '" + tmp + "'");
+    }
+  }
+  commit(tmp, path);
+  pvd_.add(time, file);
+  return path;
+}
+
+template <int D>
 void VtkSeriesWriter<D>::resume(long filesWritten, std::vector<std::pair<double, std::string>> entries) {
   pvd_.reset(std::move(entries));
   count_ = filesWritten;

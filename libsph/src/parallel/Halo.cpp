@@ -2,7 +2,9 @@
 #include "sph/parallel/Halo.hpp"
 #include "sph/parallel/CloudTransfer.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace sph {
 
@@ -21,6 +23,37 @@ template <int D> double distanceToBox(const Vec<D>& x, const Vec<D>& lo, const V
   }
   return std::sqrt(d2);
 }
+
+// The shortest interval [lo, hi] (hi - lo <= L, hi possibly beyond domain.hi) that holds every coordinate of
+// `values` up to a multiple of L = hi - lo of the periodic direction d: a rank whose particles crossed a periodic
+// face keeps a box as tight as before (their plain extremes would span the whole direction). The largest circular
+// run of empty bins of width `bin` is left out, then the extremes are exact.
+template <int D> std::pair<double, double> periodicExtent(const Eigen::Ref<const Eigen::VectorXd>& values, const Box<D>& domain,
+                                                         int d, double bin) {
+  const double L = domain.hi[d] - domain.lo[d];
+  const Index bins = std::max<Index>(1, Index(std::floor(L / bin)));
+  std::vector<char> used(static_cast<size_t>(bins), 0);
+  auto binOf = [&](double v) {
+    const double u = std::fmod(v - domain.lo[d], L);
+    return std::clamp(Index((u < 0 ? u + L : u) / L * double(bins)), Index(0), bins - 1);
+  };
+  for (Index i = 0; i < values.size(); ++i) used[size_t(binOf(values[i]))] = 1;
+  // the longest circular run of empty bins: the arc starts at the first bin after it
+  Index bestRun = 0, bestEnd = 0, run = 0;
+  for (Index k = 0; k < 2 * bins; ++k) {
+    run = used[size_t(k % bins)] ? 0 : std::min(run + 1, bins);
+    if (run > bestRun) bestRun = run, bestEnd = k % bins;
+  }
+  if (bestRun == 0 || bestRun == bins) return {values.minCoeff(), values.maxCoeff()};
+  const double start = domain.lo[d] + double((bestEnd + 1) % bins) * (L / double(bins));
+  double lo = 1e300, hi = -1e300;
+  for (Index i = 0; i < values.size(); ++i) {
+    double u = std::fmod(values[i] - start, L);
+    if (u < 0) u += L;
+    lo = std::min(lo, start + u), hi = std::max(hi, start + u);
+  }
+  return {lo, hi};
+}
 } // namespace
 
 template <int D>
@@ -34,6 +67,8 @@ Halo<D>::Halo(const Communicator& comm, const ParticleCloud<D>& own, const Box<D
     for (int d = 0; d < D; ++d) {
       mine[size_t(d)] = own.size() ? own.position.col(d).minCoeff() : 1e300;
       mine[size_t(D + d)] = own.size() ? own.position.col(d).maxCoeff() : -1e300;
+      if (own.size() && domain.periodic[size_t(d)])
+        std::tie(mine[size_t(d)], mine[size_t(D + d)]) = periodicExtent<D>(own.position.col(d), domain, d, depth / 4);
     }
     if (comm.distributed()) MPI_Allgather(mine.data(), 2 * D, MPI_DOUBLE, boxes.data(), 2 * D, MPI_DOUBLE, comm.comm());
     else boxes = mine;

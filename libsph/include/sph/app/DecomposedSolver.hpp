@@ -50,6 +50,9 @@ public:
                             const HealthLimits& limits) const;
   // The root's `global` takes every particle's fields (collective; the other ranks' is left alone).
   void gather(ParticleCloud<D>& global) const;
+  // This rank's own particles after the last step, with every field of the whole cloud and globalIndex, each
+  // one's index in the case.
+  const ParticleCloud<D>& ownParticles() const { return own_; }
 
   double time() const { return time_; }
   long stepCount() const { return step_; }
@@ -66,8 +69,13 @@ public:
   void setCarriedState(const CarriedState& state);
   bool preconditionerRebuildDue() const { return solver_->preconditionerRebuildDue(); }
   double haloDepth() const { return depth_; }
-  // Collective: per rank, its particles and copies in the last step and the mean bytes and messages it sent per
-  // step; and the regions' cuts so far (one line each, for the log).
+  // This rank's halo: its copies in the last step, and the mean bytes and messages it sent per step (halo and
+  // exchanges) in the steps of this process.
+  Index copies() const;
+  double bytesPerStep() const;
+  double messagesPerStep() const;
+  // Collective: per rank, its particles, copies and traffic per step; and the regions' cuts so far (one line
+  // each, for the log).
   std::vector<std::string> trafficSummary() const;
 
 private:

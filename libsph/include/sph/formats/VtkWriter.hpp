@@ -1,5 +1,7 @@
 // VTK output and input of particle clouds (ParaView): .vtp files (XML PolyData, one vertex cell per particle)
-// and a .pvd collection listing them with their physical times.
+// and a .pvd collection listing them with their physical times. A decomposed run writes each output as pieces,
+// one .vtp per rank, and a .pvtp (XML PPolyData) listing them, which ParaView opens as one dataset; the .pvd
+// lists the .pvtp files.
 //
 // Files are VTK XML, binary appended (raw), zlib compressed, UInt64 headers. Points are always 3D (z = 0 in
 // 2D); vector fields are written with 3 components (z = 0 in 2D) because ParaView expects that. Every file
@@ -9,6 +11,7 @@
 #pragma once
 #include "sph/core/ParticleCloud.hpp"
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,10 +66,19 @@ public:
   std::string write(double time, const ParticleCloud<D>& cloud, const std::vector<std::string>& fields,
                     long step = -1);
 
+  // One output of a decomposed run, called by every rank with its own particles (collective): each rank writes
+  // <baseName>_<step>_<rank>.vtp; when every rank's piece is written, rank 0 writes <baseName>_<step>.pvtp
+  // listing the `ranks` pieces and adds it to the .pvd. allWritten(ok) is the ranks' barrier: true when every
+  // rank's piece was written (else every rank throws, the .pvd unchanged). Returns the .pvtp's path.
+  std::string writePieces(double time, const ParticleCloud<D>& piece, const std::vector<std::string>& fields, int rank,
+                          int ranks, const std::function<bool(bool)>& allWritten);
+
   const PvdCollection& collection() const { return pvd_; }
   long filesWritten() const { return count_; }
   // Continue a series (restart): the .pvd gets `entries` again and the next file is number `filesWritten`.
   void resume(long filesWritten, std::vector<std::pair<double, std::string>> entries);
+  // The same on a rank other than 0 of a decomposed run, which numbers its pieces but keeps no .pvd.
+  void resumeNumbering(long filesWritten) { count_ = filesWritten; }
 
 private:
   PvdCollection pvd_;
