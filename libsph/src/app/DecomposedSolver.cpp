@@ -57,7 +57,11 @@ DecomposedSolver<D>::DecomposedSolver(const Registry& reg, IsphSettings<D> s, Pa
   own_.scalar(kCount);
   partition_.balance(own_);
   prepare();
-  // the whole cloud gets the fields the solver added (velocity, pressure, shift, ...), as IsphSolver's cloud does
+  // the own particles and the whole cloud get the fields the solver added (velocity, pressure, shift, ...), as
+  // IsphSolver's cloud does
+  std::vector<Index> first(size_t(halo_->owned()));
+  std::iota(first.begin(), first.end(), Index(0));
+  own_ = selectParticles(local_, first);
   for (const auto& [name, f] : local_.scalars)
     if (!internalField(name)) global.scalar(name);
   for (const auto& [name, f] : local_.vectors) global.vector(name);
