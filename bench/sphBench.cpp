@@ -594,7 +594,7 @@ template <int D> void benchIsph(const Options& o, const Registry& reg, double si
     if constexpr (std::is_same_v<std::decay_t<decltype(solver)>, DecomposedSolver<D>>) {
       // the halo of the busiest rank: copies, and bytes and messages sent per step (halo and exchanges)
       extra.emplace_back("ranks", std::to_string(comm.size()));
-      extra.emplace_back("halo_copies_max", std::to_string(comm.max(double(solver.copies()))));
+      extra.emplace_back("halo_copies_max", std::to_string((long long)comm.max(double(solver.copies()))));
       extra.emplace_back("halo_bytes_per_step_max", fmt(comm.max(solver.bytesPerStep())));
       extra.emplace_back("halo_messages_per_step_max", fmt(comm.max(solver.messagesPerStep())));
     }
