@@ -5,10 +5,11 @@
 #      threads and 2 ranks x 1 thread (mpirun -np 2): wall time per part of the step, PPE iterations, each rank's
 #      halo traffic;
 #   2. sphBench's ISPH step (periodic Taylor-Green, amg, GMRES to 1e-8) at SIZES particles (default 1e5,1e6),
-#      STEPS timed steps (default 10: one preconditioner set-up and re-partition in them) after one untimed, on
-#      the same three settings: seconds per step, PPE iterations, the busiest rank's halo.
+#      STEPS timed steps (default 10: one preconditioner set-up and re-partition in them) after three untimed (the
+#      start of the impulsively started vortex), on the same three settings: seconds per step, PPE iterations, the
+#      busiest rank's halo.
 #
-#   scripts/decomposed_study.sh            # needs build/ (scripts/setup.sh); about 6 minutes on 2 cores
+#   scripts/decomposed_study.sh            # needs build/ (scripts/setup.sh); about 3 minutes on 2 cores
 #   END=5 SIZES=1e5 scripts/decomposed_study.sh
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -63,9 +64,10 @@ done
   echo
   echo "## The 2D ISPH step at $SIZES particles (sphBench)"
   echo
-  echo "\`sphBench --only isph --dims 2 --ppe amg --isph-steps $STEPS --isph-warmup 1\`, under \`mpirun -np 2\` for two"
+  echo "\`sphBench --only isph --dims 2 --ppe amg --isph-steps $STEPS --isph-warmup 3\`, under \`mpirun -np 2\` for two"
   echo "ranks: periodic Taylor-Green, GMRES to 1e-8 with one BoomerAMG V-cycle per iteration (one rank: libsph's"
-  echo "threaded cycle on hypre's hierarchy; two: hypre's cycle over both ranks). The $STEPS timed steps hold one"
+  echo "threaded cycle on hypre's hierarchy; two: hypre's cycle over both ranks), after three untimed steps (the"
+  echo "vortex's start: its second step took 70 iterations on two ranks, 17 on one). The $STEPS timed steps hold one"
   echo "preconditioner set-up and, on two ranks, one re-partition. Halo: the busiest rank's copies and the bytes and"
   echo "messages it sent per step (libsph's halo and exchanges, hypre's V-cycle messages not counted)."
   echo
@@ -79,7 +81,7 @@ for size in ${SIZES//,/ }; do
     b="$work/bench$size-$ranks$threads"
     # shellcheck disable=SC2046
     $(launcher "$ranks") build/bin/sphBench --only isph --dims 2 --threads "$threads" --sizes-isph "$size" --ppe amg \
-      --isph-steps "$STEPS" --isph-warmup 1 --out "$b" > "$b.log"
+      --isph-steps "$STEPS" --isph-warmup 3 --out "$b" > "$b.log"
     row=$(grep -m1 "^isph" "$b/bench.csv")
     field() { grep -o "[,;]$1=[^;]*" <<< "$row" | head -1 | cut -d= -f2; }
     seconds=$(cut -d, -f6 <<< "$row")

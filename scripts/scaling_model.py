@@ -40,9 +40,11 @@ def measured_rows(text):
     for i, line in enumerate(lines):
         if line.startswith("| particles | ranks x threads"):
             header = [c.strip() for c in line.strip("|").split("|")]
-            for row in lines[i + 2:]:
-                if not row.startswith("|"):
+            for row in lines[i + 2:]:  # (the sizes' rows, a sentence between them, up to the next paragraph)
+                if row.startswith("Peak RSS") or row.startswith("#"):
                     break
+                if not re.match(r"\| \d", row):
+                    continue
                 cells = [c.strip() for c in row.strip("|").split("|")]
                 values = dict(zip(header, cells))
                 rows[(int(values["particles"]), values["ranks x threads"])] = values
@@ -60,6 +62,9 @@ def main():
     p.add_argument("--latency", type=float, nargs="*", default=[1e-6, 5e-6, 20e-6], help="seconds per message")
     p.add_argument("--bandwidth", type=float, nargs="*", default=[1.2e10, 1.2e9], help="bytes per second per rank")
     p.add_argument("--levels", type=int, default=0, help="AMG levels (0: log4 of the particles per level, aggressive first)")
+    p.add_argument("--cloud-bytes", type=float, default=100,
+                   help="bytes per particle of the whole cloud every rank builds (2D: position, volume, marker, "
+                        "velocity, pressure, shift, wall points)")
     args = p.parse_args()
     if not RESULTS.exists():
         sys.exit(f"scaling_model.py: {RESULTS} is missing: run scripts/decomposed_study.sh first")
@@ -128,6 +133,19 @@ def main():
             out.append("| %.0f | %.1f | %.3g | %.3g | %.3g | %.3g | %.3g | %.0f %% |"
                        % (alpha * 1e6, beta / 1e9, compute, halo, red, amg, step, 100 * ideal / step))
     out.append("")
+    # the iteration growth is measured between one and two ranks only: the step with the largest growth measured
+    small = sizes[0]
+    g_small = max(0.0, number(rows[(small, "2 x 1")]["PPE iterations"]) / number(rows[(small, "1 x 1")]["PPE iterations"]) - 1)
+    g_max = max(g, g_small)
+    it_max = it1 * (1 + g_max * math.log2(P))
+    alpha, beta = 5e-6, 1.2e10
+    step_max = (c_explicit * n + it_max * c_iteration * n + exchanges * neighbours * alpha + bytes_per_copy * copies / beta
+                + (20 + it_max * (it_max + 3) / 2) * alpha * math.ceil(math.log2(P)) + it_max * levels * 4 * neighbours * alpha)
+    out.append("The iterations' growth g is measured between one and two ranks only. With the largest measured (g = %.3f,"
+               % g_max)
+    out.append("%.3g particles), it(P) = %.1f and the step at 5 us and 12 GB/s takes %.3g s (efficiency %.0f %%)."
+               % (small if g_small >= g else n_big, it_max, step_max, 100 * (c_explicit + it1 * c_iteration) * n / step_max))
+    out.append("")
     # which part stops scaling first: as P grows at fixed N, compute falls as 1/P, the halo as 1/sqrt(P), and the
     # latency terms grow (log2 P) or stay; the first to exceed a tenth of the compute
     alpha, beta = max(args.latency), min(args.bandwidth)
@@ -156,10 +174,12 @@ def main():
     out.append("## Before any of these: memory")
     out.append("")
     out.append("Every rank builds the whole cloud at the start, and rank 0 gathers it for sample lines, probes and")
-    out.append("checkpoints (sph/app/IsphCase.cpp). At %.0e particles that is the whole cloud's fields on every rank:" % N)
-    per = number(one["peak RSS B per particle"])
-    out.append("with the measured %.0f B per particle of a step's working set alone, %.0f GB per rank. A 1e8-particle run" % (per, per * N / 1e9))
-    out.append("needs each rank to build only its own region's particles, and per-rank output and checkpoints, first.")
+    out.append("checkpoints (sph/app/IsphCase.cpp). At %.0e particles and about %.0f B per particle of the whole"
+               % (N, args.cloud_bytes))
+    out.append("cloud's fields that is %.0f GB on every rank, besides its own region's working set (%.0f B per particle"
+               % (args.cloud_bytes * N / 1e9, number(two["peak RSS B per particle"]) * 2))
+    out.append("of its own, measured on two ranks). A 1e8-particle run needs each rank to build only its region's")
+    out.append("particles, and checkpoints per rank, first.")
     OUT.write_text("\n".join(out) + "\n")
     print(OUT.read_text())
 
