@@ -165,6 +165,12 @@ TEST(RanksAgree, RestartAcrossRankCounts) {
                                          "tolerance: 1.0e-6", "tolerance: 1.0e-10");
     const RunResult a = run(d, first, "-endTime 0.5");
     ASSERT_EQ(a.exitCode, 0) << a.out << a.err;
+    if (first == 2) { // a decomposed run's checkpoint: one piece per rank beside rank 0's file
+      std::vector<fs::path> pieces;
+      for (const auto& e : fs::recursive_directory_iterator(d / "checkpoints"))
+        if (e.path().parent_path().extension() == ".pieces") pieces.push_back(e.path());
+      EXPECT_EQ(pieces.size(), 2u);
+    }
     const RunResult b = run(d, then, "-endTime 1 --restart");
     ASSERT_EQ(b.exitCode, 0) << b.out << b.err;
     EXPECT_TRUE(contains(b.out, "restart: from")) << b.out;
@@ -173,6 +179,20 @@ TEST(RanksAgree, RestartAcrossRankCounts) {
     EXPECT_LT(diff.pressure, 1e-6);
     EXPECT_LT(diff.position, 1e-5);
   }
+}
+
+// A decomposed run's checkpoint with a piece missing is refused, naming the piece.
+TEST(RanksAgree, RestartFromACheckpointWithoutAPieceIsRefused) {
+  const fs::path d = caseWithTolerance("lidDrivenCavityRe100", "lostPiece", "tolerance: 1.0e-6", "tolerance: 1.0e-6");
+  ASSERT_EQ(run(d, 2, "-endTime 0.05").exitCode, 0);
+  for (const auto& e : fs::recursive_directory_iterator(d / "checkpoints"))
+    if (e.path().filename() == "1.ckpt") {
+      fs::remove(e.path());
+      break;
+    }
+  const RunResult r = run(d, 1, "-endTime 0.1 --restart");
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_TRUE(contains(r.err, ".pieces/1.ckpt")) << r.err;
 }
 
 // What a decomposed run cannot do yet is refused with its file and key.

@@ -180,9 +180,15 @@ template <int D> void DecomposedSolver<D>::gather(ParticleCloud<D>& global) cons
   const ParticleCloud<D> all = gatherParticles(comm_, own_);
   if (!comm_.root()) return;
   SPH_CHECK(all.size() == global.size(), "gathered " << all.size() << " of " << global.size() << " particles");
+  placeInCaseOrder(all, global);
+}
+
+template <int D>
+void placeInCaseOrder(const ParticleCloud<D>& all, ParticleCloud<D>& global, Eigen::VectorXd* guess, Eigen::VectorXd* last) {
   const auto& gi = all.scalar(kGlobalIndex);
   for (Index k = 0; k < all.size(); ++k) {
     const Index i = Index(gi[k]);
+    SPH_CHECK(i >= 0 && i < global.size(), "particle index " << i << " of a cloud of " << global.size());
     global.position.row(i) = all.position.row(k);
     global.volume[i] = all.volume[k];
     global.marker[size_t(i)] = all.marker[size_t(k)];
@@ -196,12 +202,19 @@ template <int D> void DecomposedSolver<D>::gather(ParticleCloud<D>& global) cons
     auto& g = global.vector(name);
     for (Index k = 0; k < all.size(); ++k) g.row(Index(gi[k])) = f.row(k);
   }
+  for (auto [out, name] : {std::pair{guess, kGuess}, {last, kLast}}) {
+    if (!out) continue;
+    *out = Eigen::VectorXd::Zero(global.size());
+    if (all.hasScalar(name))
+      for (Index k = 0; k < all.size(); ++k) (*out)[Index(gi[k])] = all.scalar(name)[k];
+  }
 }
 
-template <int D> typename DecomposedSolver<D>::CarriedState DecomposedSolver<D>::carriedState() const {
+template <int D> typename DecomposedSolver<D>::CarriedState DecomposedSolver<D>::carriedState(bool warmStart) const {
   CarriedState c;
   c.time = time_, c.step = step_, c.lastDt = lastDt_;
   c.preconditionerAge = preconditionerAge_, c.preconditionerIterations = preconditionerIterations_;
+  if (!warmStart) return c;
   auto warm = inCaseOrder({own_.scalar(kGuess), own_.scalar(kLast)});
   c.pressureGuess = std::move(warm[0]);
   c.lastPressure = std::move(warm[1]);
@@ -225,5 +238,7 @@ template <int D> void DecomposedSolver<D>::setCarriedState(const CarriedState& c
 
 template class DecomposedSolver<2>;
 template class DecomposedSolver<3>;
+template void placeInCaseOrder<2>(const ParticleCloud<2>&, ParticleCloud<2>&, Eigen::VectorXd*, Eigen::VectorXd*);
+template void placeInCaseOrder<3>(const ParticleCloud<3>&, ParticleCloud<3>&, Eigen::VectorXd*, Eigen::VectorXd*);
 
 } // namespace sph

@@ -136,6 +136,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   CheckpointDirectory checkpoints(c.path("checkpoints"), c.control.checkpoint.keep);
   std::optional<Checkpoint> resumed;
   std::string resumedPath;
+  Eigen::VectorXd resumedGuess, resumedLast; // the warm start of a decomposed run's checkpoint (from its pieces)
   if (o.restart) {
     auto [path, ck] = checkpoints.newestValid(log);
     const std::string source = "checkpoint '" + path + "'";
@@ -147,7 +148,29 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
       throw UserError("cannot restart from " + source + ": " + why,
                       "restore the old settings, run without --restart to start afresh, or add --force-restart");
     if (!why.empty()) log << "restart: forced (--force-restart) although " << why << "\n";
-    ParticleCloud<D> saved = decodeParticles<D>(ck.block("particles", source), source);
+    ParticleCloud<D> saved;
+    if (ck.has("pieces")) { // a decomposed run's: every rank's own particles in a piece (read on every rank)
+      ByteReader r(ck.block("pieces", source), source + ": block 'pieces'");
+      const std::uint32_t pieces = r.u32();
+      r.expectEnd();
+      ParticleCloud<D> all;
+      for (std::uint32_t q = 0; q < pieces; ++q) {
+        const std::string piece = checkpoints.piecePath(path, int(q));
+        const Checkpoint part = readCheckpoint(piece);
+        if (part.header.configurationHash != ck.header.configurationHash)
+          throw UserError("checkpoint piece '" + piece + "' belongs to another run than '" + path + "'");
+        const ParticleCloud<D> p = decodeParticles<D>(part.block("particles", "checkpoint piece '" + piece + "'"), piece);
+        if (q == 0) all = p;
+        else all.append(p);
+      }
+      if (all.size() != cloud.size())
+        throw UserError(source + ": its pieces hold " + std::to_string(all.size()) + " particles, the case builds " +
+                        std::to_string(cloud.size()), "the geometry changed; run without --restart");
+      saved = cloud;
+      placeInCaseOrder<D>(all, saved, &resumedGuess, &resumedLast);
+    } else {
+      saved = decodeParticles<D>(ck.block("particles", source), source);
+    }
     if (saved.size() != cloud.size())
       throw UserError(source + ": " + std::to_string(saved.size()) + " particles, the case builds " +
                       std::to_string(cloud.size()), "the geometry changed; run without --restart");
@@ -159,7 +182,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     resumedPath = path;
   } else if (root) {
     const auto old = checkpoints.list();
-    for (const auto& f : old) fs::remove(f);
+    for (const auto& f : old) checkpoints.remove(f);
     if (!old.empty()) log << "isph: removed " << old.size() << " checkpoints of an earlier run (use --restart to continue one)\n";
   }
 
@@ -206,7 +229,9 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   st.keAtLastWrite = solver.kineticEnergy();
   if (resumed) {
     const std::string source = "checkpoint '" + resumedPath + "'";
-    solver.setCarriedState(decodeCarried<D>(resumed->block("solver", source), source));
+    auto carried = decodeCarried<D>(resumed->block("solver", source), source);
+    if (resumed->has("pieces")) carried.pressureGuess = resumedGuess, carried.lastPressure = resumedLast;
+    solver.setCarriedState(carried);
     st = DriverState::decode(resumed->block("run", source), source);
   }
   const double tResume = solver.time(), wallBefore = st.wallBefore;
@@ -218,7 +243,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
       << omp_get_max_threads() << " threads\n";
   if constexpr (decomposed)
     log << "isph: decomposed over " << comm.size() << " ranks (Zoltan RCB, halo depth " << solver.haloDepth()
-        << "; output, probes and checkpoints gathered on rank 0)\n";
+        << "; VTK and checkpoints in pieces per rank, sample lines and probes gathered on rank 0)\n";
   log << "isph: active modules:";
   for (const auto& m : solver.activeModules()) log << " " << m << ";";
   log << "\n";
@@ -307,9 +332,29 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   // must rebuild the preconditioner, takes exactly the steps of the uninterrupted run.
   std::string lastCheckpoint = resumed ? resumedPath : std::string();
   long lastCheckpointStep = resumed ? solver.stepCount() : -1;
+  // A decomposed run's checkpoint: every rank writes its own particles (with the warm start) as a piece, then
+  // rank 0 the rest, which names the number of pieces; a restart on any number of ranks reads them all.
   auto writeCheckpointNow = [&](const std::string& why) {
-    const auto carried = solver.carriedState(); // (collective in a decomposed run)
-    current();
+    if constexpr (decomposed) {
+      Checkpoint piece;
+      piece.header.libsphVersion = SPH_VERSION_STRING;
+      piece.header.configurationHash = identity.configurationHash();
+      piece.header.plugins = identity.plugins;
+      piece.add("particles", encodeParticles<D>(solver.ownParticles()));
+      std::string failed;
+      try {
+        checkpoints.writePiece(solver.stepCount(), comm.rank(), piece);
+      } catch (const std::exception& e) {
+        failed = e.what();
+      }
+      if (comm.any(!failed.empty()))
+        throw UserError("cannot write the checkpoint pieces of step " + std::to_string(solver.stepCount()) +
+                        (failed.empty() ? std::string(" (on another rank)") : ": " + failed));
+    }
+    const auto carried = [&] { // (collective in a decomposed run; its warm start is in the pieces)
+      if constexpr (decomposed) return solver.carriedState(false);
+      else return solver.carriedState();
+    }();
     if (!root) return;
     const auto start = std::chrono::steady_clock::now();
     steplog.flush();
@@ -322,7 +367,8 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     ck.header.configurationHash = identity.configurationHash();
     ck.header.plugins = identity.plugins;
     ck.add("configuration", identity.configuration);
-    ck.add("particles", encodeParticles<D>(cloud));
+    if constexpr (decomposed) ck.add("pieces", ByteWriter().u32(std::uint32_t(comm.size())).take());
+    else ck.add("particles", encodeParticles<D>(cloud));
     ck.add("solver", encodeCarried<D>(carried));
     ck.add("run", st.encode());
     lastCheckpoint = checkpoints.write(solver.stepCount(), ck);
@@ -330,7 +376,8 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     std::error_code ec;
     const auto bytes = fs::file_size(lastCheckpoint, ec);
     log << (o.progress && isatty(fileno(stdout)) ? "\n" : "") << "isph: checkpoint " << lastCheckpoint << " (" << why
-        << ", step " << solver.stepCount() << ", t = " << solver.time() << ", " << bytes << " bytes, "
+        << ", step " << solver.stepCount() << ", t = " << solver.time() << ", " << bytes << " bytes"
+        << (decomposed ? " and " + std::to_string(comm.size()) + " pieces" : std::string()) << ", "
         << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s)\n";
   };
 

@@ -27,6 +27,7 @@ constexpr std::string_view kMagic{"SPHCKPT\n", 8};
 constexpr const char* kHeaderLabel = "header";
 constexpr const char* kEndLabel = "end";
 constexpr const char* kExtension = ".ckpt";
+constexpr const char* kPieces = ".pieces"; // the folder of a decomposed run's checkpoint pieces
 
 template <class T> void putRaw(std::string& out, T v) {
   char b[sizeof(T)];
@@ -318,10 +319,39 @@ std::string CheckpointDirectory::write(long step, const Checkpoint& c) {
   writeCheckpoint(path, c);
   // Only after the new one is in place: drop the oldest beyond `keep`, and leftovers of killed writers.
   const auto all = list();
-  for (size_t k = 0; k + size_t(keep_) < all.size(); ++k) fs::remove(all[k], ec);
-  for (const auto& e : fs::directory_iterator(dir_, ec))
+  for (size_t k = 0; k + size_t(keep_) < all.size(); ++k) remove(all[k]);
+  for (const auto& e : fs::directory_iterator(dir_, ec)) {
     if (e.path().string().ends_with(std::string(kExtension) + ".tmp")) fs::remove(e.path(), ec);
+    // pieces without their checkpoint: of one removed above, or of a run killed before rank 0 wrote it
+    if (e.path().extension() == kPieces && !fs::exists(fs::path(dir_) / (e.path().stem().string() + kExtension), ec) &&
+        e.path().stem() != fs::path(path).stem())
+      fs::remove_all(e.path(), ec);
+  }
   return path;
+}
+
+std::string CheckpointDirectory::writePiece(long step, int rank, const Checkpoint& c) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%09ld%s", step, kPieces);
+  const fs::path pieces = fs::path(dir_) / name;
+  std::error_code ec;
+  fs::create_directories(pieces, ec);
+  if (ec) throw UserError("cannot create directory '" + pieces.string() + "': " + ec.message());
+  const std::string path = (pieces / (std::to_string(rank) + kExtension)).string();
+  writeCheckpoint(path, c);
+  return path;
+}
+
+std::string CheckpointDirectory::piecePath(const std::string& checkpoint, int rank) const {
+  const fs::path p(checkpoint);
+  return (p.parent_path() / (p.stem().string() + kPieces) / (std::to_string(rank) + kExtension)).string();
+}
+
+void CheckpointDirectory::remove(const std::string& checkpoint) const {
+  std::error_code ec;
+  fs::remove(checkpoint, ec);
+  const fs::path p(checkpoint);
+  fs::remove_all(p.parent_path() / (p.stem().string() + kPieces), ec);
 }
 
 std::pair<std::string, Checkpoint> CheckpointDirectory::newestValid(std::ostream& log) const {

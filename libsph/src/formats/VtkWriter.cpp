@@ -15,6 +15,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkTypeInt32Array.h>
+#include <vtkXMLPPolyDataReader.h>
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
 #include <vtkZLibDataCompressor.h>
@@ -221,15 +222,19 @@ template <int D> ParticleCloud<D> readVtpParticles(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw UserError("cannot read '" + path + "': no such file");
   CaptureVtkOutput captured;
-  vtkNew<vtkXMLPolyDataReader> r;
+  // a .pvtp (a decomposed run's pieces) is read as the one dataset its pieces make
+  const bool pieces = fs::path(path).extension() == ".pvtp";
+  vtkNew<vtkXMLPolyDataReader> serial;
+  vtkNew<vtkXMLPPolyDataReader> parallel;
+  vtkXMLReader* r = pieces ? static_cast<vtkXMLReader*>(parallel) : static_cast<vtkXMLReader*>(serial);
   vtkNew<ErrorCatcher> errors, pipelineErrors; // the executive's "returned failure" adds nothing: not shown
   r->AddObserver(vtkCommand::ErrorEvent, errors);
   r->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, pipelineErrors);
   if (!r->CanReadFile(path.c_str()))
-    throw UserError("cannot read '" + path + "': not a VTK XML PolyData (.vtp) file");
+    throw UserError("cannot read '" + path + "': not a VTK XML PolyData (.vtp or .pvtp) file");
   r->SetFileName(path.c_str());
   r->Update();
-  vtkPolyData* poly = r->GetOutput();
+  vtkPolyData* poly = pieces ? parallel->GetOutput() : serial->GetOutput();
   if (r->GetErrorCode() != 0 || !errors->message.empty() || !captured.message().empty() || !poly) {
     std::string why = captured.message();
     if (!errors->message.empty()) why += (why.empty() ? "" : "; ") + errors->message;

@@ -64,8 +64,10 @@ public:
   std::vector<std::string> ppeLaplacianRowModels() const { return solver_->ppeLaplacianRowModels(); }
   double referenceVelocity() const { return solver_->referenceVelocity(); } // (over all ranks)
   double kineticEnergy() const { return solver_->kineticEnergy(); }         // (collective)
-  // Collective: the root's holds the warm start in the case's order; setCarriedState takes one in that order.
-  CarriedState carriedState() const;
+  // Collective: the root's holds the warm start in the case's order (with warmStart; without, its vectors are
+  // empty and the warm start is in ownParticles(), as in a checkpoint's pieces); setCarriedState takes one in that
+  // order.
+  CarriedState carriedState(bool warmStart = true) const;
   void setCarriedState(const CarriedState& state);
   bool preconditionerRebuildDue() const { return solver_->preconditionerRebuildDue(); }
   double haloDepth() const { return depth_; }
@@ -98,5 +100,13 @@ private:
   int preconditionerIterations_ = 0;
   long long bytes_ = 0, messages_ = 0, steps_ = 0; // sent by this rank in the steps of this process
 };
+
+// `global` (the whole cloud, in the case's order) takes the particles of `pieces`, each with its globalIndex (the
+// ranks' ownParticles(), or a checkpoint's pieces): positions, volumes, markers and every field but the decomposed
+// run's own (globalIndex, the warm start, the neighbour counts). The warm start goes to guess and last (the case's
+// order; zero for particles the pieces lack) when they are given.
+template <int D>
+void placeInCaseOrder(const ParticleCloud<D>& pieces, ParticleCloud<D>& global, Eigen::VectorXd* guess = nullptr,
+                      Eigen::VectorXd* last = nullptr);
 
 } // namespace sph

@@ -110,8 +110,14 @@ class CheckpointDirectory {
 public:
   CheckpointDirectory(std::string dir, int keep);
 
-  // Returns the path written. Leftover *.ckpt.tmp files (from a killed writer) are removed too.
+  // Returns the path written. Leftover *.ckpt.tmp files (from a killed writer) are removed too, and so are the
+  // pieces of checkpoints no longer kept.
   std::string write(long step, const Checkpoint& c);
+  // A decomposed run's checkpoint is one piece per rank, <dir>/<step>.pieces/<rank>.ckpt (its own particles),
+  // written by every rank before rank 0 writes <dir>/<step>.ckpt with the rest and the number of pieces.
+  std::string writePiece(long step, int rank, const Checkpoint& c);
+  std::string piecePath(const std::string& checkpoint, int rank) const; // of the checkpoint at `checkpoint`
+  void remove(const std::string& checkpoint) const;                      // a checkpoint and its pieces
   std::vector<std::string> list() const; // paths, oldest (lowest step) first
   // Newest intact checkpoint and its path; each corrupt newer one is reported on `log` in one line. Throws a
   // UserError when there is none.

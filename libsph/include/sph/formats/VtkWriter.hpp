@@ -28,7 +28,8 @@ void writeVtp(const std::string& path, const ParticleCloud<D>& cloud, const std:
 // every z must be 0, else "dimension mismatch: 3D points in 2D case"); "volume" and "marker" from those point
 // arrays when present (else 0, the caller fills them); every other point array becomes a scalar field (1
 // component) or a vector field (3 components, or D components; in 2D the z component must be 0).
-// A missing or unreadable file throws a UserError naming the path.
+// A missing or unreadable file throws a UserError naming the path. A .pvtp is read as its pieces' particles, piece
+// after piece (a decomposed run's globalIndex field gives each one's index in the case).
 template <int D> ParticleCloud<D> readVtpParticles(const std::string& path);
 
 // The .pvd collection <vtkDir>/<baseName>.pvd. add() appends an entry and rewrites the whole file
