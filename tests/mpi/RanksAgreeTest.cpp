@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <regex>
+#include <sstream>
 
 using namespace sph::test;
 
@@ -100,6 +101,22 @@ Difference difference(const Output& a, const Output& b, double dx) {
   return d;
 }
 
+// The mean PPE iterations per step of a run (postProcessing/log.csv, column ppe_iterations).
+double meanIterations(const fs::path& dir) {
+  std::istringstream log(readText(dir / "postProcessing/log.csv"));
+  std::string line;
+  std::getline(log, line); // (the header)
+  double sum = 0;
+  int steps = 0;
+  while (std::getline(log, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    for (int c = 0; c <= 5 && std::getline(row, cell, ','); ++c)
+      if (c == 5) sum += std::stod(cell), ++steps;
+  }
+  return steps ? sum / steps : 0.0;
+}
+
 // A copy of a shipped case with its PPE tolerance set (its solver.yaml's `tolerance:` line).
 fs::path caseWithTolerance(const std::string& name, const std::string& dest, const std::string& from, const std::string& to) {
   const fs::path d = caseCopy(name, "test-tmp/RanksAgree/" + dest);
@@ -140,6 +157,27 @@ TEST(RanksAgree, CavityRe100OnTwoRanks) {
   EXPECT_LT(d.velocity, 1e-6);
   EXPECT_LT(d.pressure, 1e-6);
   EXPECT_LT(d.position, 1e-5);
+}
+
+// The PPE's iterations hardly grow with the ranks with BoomerAMG over all ranks (the Re = 100 cavity to t = 1 at
+// ppe.tolerance 1e-6: measured 12.5 GMRES iterations per step on one rank, 13.0 on two): at most 10 % more.
+// Negative control: block-Jacobi ilu0 (each rank's block alone; the cavity's automatic choice) at 1e-10 takes
+// more than twice as many on two ranks (measured 42.7 and 93.5 BiCGSTAB products per step).
+TEST(RanksAgree, PpeIterationsGrowLittleWithTheRanks) {
+  const fs::path one = caseWithTolerance("lidDrivenCavityRe100", "amg1", "tolerance: 1.0e-6", "tolerance: 1.0e-6\n  preconditioner: amg");
+  const fs::path two = caseWithTolerance("lidDrivenCavityRe100", "amg2", "tolerance: 1.0e-6", "tolerance: 1.0e-6\n  preconditioner: amg");
+  const fs::path blockOne = caseWithTolerance("lidDrivenCavityRe100", "ilu1", "tolerance: 1.0e-6", "tolerance: 1.0e-10");
+  const fs::path blockTwo = caseWithTolerance("lidDrivenCavityRe100", "ilu2", "tolerance: 1.0e-6", "tolerance: 1.0e-10");
+  for (const auto& [dir, ranks] : {std::pair{one, 1}, {two, 2}, {blockOne, 1}, {blockTwo, 2}}) {
+    const RunResult r = run(dir, ranks, "-endTime 1");
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  }
+  const double amg1 = meanIterations(one), amg2 = meanIterations(two);
+  const double ilu1 = meanIterations(blockOne), ilu2 = meanIterations(blockTwo);
+  std::cout << "PPE iterations per step, 1 and 2 ranks: amg " << amg1 << ", " << amg2 << "; block-Jacobi ilu0 " << ilu1
+            << ", " << ilu2 << "\n";
+  EXPECT_LE(amg2, 1.1 * amg1);
+  EXPECT_GT(ilu2, 1.5 * ilu1);
 }
 
 // 3D: the square duct (walls on four sides, periodic along x, a body force) to t = 0.5 at ppe.tolerance 1e-10.
