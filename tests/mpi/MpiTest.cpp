@@ -123,6 +123,23 @@ TEST(Partition, MigrationAcrossARankBoundaryInAPeriodicFlow) {
   }
 }
 
+// The own particles of a rank's working cloud (`local`, with its halo) whose neighbourhood there is not the one
+// in the whole cloud (`global`), summed over the ranks.
+long long incompleteNeighbourhoods(const Communicator& comm, const ParticleCloud<2>& local, const Halo<2>& halo,
+                                   const NeighbourList<2>& global, const Box<2>& box, const NeighbourSettings& ns) {
+  const NeighbourList<2> nl = buildNeighbourList(local, box, ns);
+  const auto& gi = local.scalar("globalIndex");
+  long long bad = 0;
+  for (Index i = 0; i < halo.owned(); ++i) {
+    std::set<Index> mine, whole;
+    for (Index q = nl.begin(i); q < nl.end(i); ++q) mine.insert(Index(gi[nl.neighbour[size_t(q)]]));
+    const Index g = Index(gi[i]);
+    for (Index q = global.begin(g); q < global.end(g); ++q) whole.insert(global.neighbour[size_t(q)]);
+    bad += mine != whole;
+  }
+  return comm.sum(bad);
+}
+
 // Every own particle's neighbourhood on its rank is its neighbourhood in the whole cloud (periodic), when the halo
 // is one support radius deep; a shallower halo (the negative control) leaves some incomplete.
 TEST(Halo, CopiesCompleteEveryOwnNeighbourhood) {
@@ -138,17 +155,7 @@ TEST(Halo, CopiesCompleteEveryOwnNeighbourhood) {
   auto incomplete = [&](double depth) {
     ParticleCloud<2> local;
     const Halo<2> halo(comm, own, box, depth, local);
-    const NeighbourList<2> nl = buildNeighbourList(local, box, ns);
-    const auto& gi = local.scalar("globalIndex");
-    long long bad = 0;
-    for (Index i = 0; i < halo.owned(); ++i) {
-      std::set<Index> mine, whole;
-      for (Index q = nl.begin(i); q < nl.end(i); ++q) mine.insert(Index(gi[nl.neighbour[size_t(q)]]));
-      const Index g = Index(gi[i]);
-      for (Index q = global.begin(g); q < global.end(g); ++q) whole.insert(global.neighbour[size_t(q)]);
-      bad += mine != whole;
-    }
-    return comm.sum(bad);
+    return incompleteNeighbourhoods(comm, local, halo, global, box, ns);
   };
   EXPECT_EQ(incomplete(radius), 0);
   EXPECT_GT(incomplete(0.5 * radius), 0); // negative control
@@ -176,17 +183,7 @@ TEST(Halo, StaysCompleteAndSmallWhenParticlesCrossedAPeriodicFace) {
   ParticleCloud<2> before, local;
   const Halo<2> unshifted(comm, own, box, radius, before);
   const Halo<2> halo(comm, shifted, box, radius, local);
-  const NeighbourList<2> nl = buildNeighbourList(local, box, ns);
-  const auto& gi = local.scalar("globalIndex");
-  long long bad = 0;
-  for (Index i = 0; i < halo.owned(); ++i) {
-    std::set<Index> mine, whole;
-    for (Index q = nl.begin(i); q < nl.end(i); ++q) mine.insert(Index(gi[nl.neighbour[size_t(q)]]));
-    const Index g = Index(gi[i]);
-    for (Index q = global.begin(g); q < global.end(g); ++q) whole.insert(global.neighbour[size_t(q)]);
-    bad += mine != whole;
-  }
-  EXPECT_EQ(comm.sum(bad), 0);
+  EXPECT_EQ(incompleteNeighbourhoods(comm, local, halo, global, box, ns), 0);
   EXPECT_EQ(comm.sum((long long)halo.copies()), comm.sum((long long)unshifted.copies()));
   EXPECT_LT(comm.sum((long long)halo.copies()), all.size() / 2);
 }

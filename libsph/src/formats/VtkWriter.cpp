@@ -28,6 +28,7 @@
 #include <optional>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 
 namespace fs = std::filesystem;
@@ -113,6 +114,23 @@ void commit(const std::string& tmp, const std::string& path) {
     fs::remove(tmp, ec2);
     throw UserError("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
   }
+}
+
+// Write a text file through <path>.tmp and a rename (a crash leaves no partial file under the final name).
+void writeTextAtomically(const std::string& path, const std::function<void(std::ostream&)>& body) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream o(tmp, std::ios::trunc);
+    if (!o) throw UserError("cannot write '" + tmp + "'");
+    body(o);
+    o.close();
+    if (!o) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw UserError("cannot write '" + tmp + "'");
+    }
+  }
+  commit(tmp, path);
 }
 
 template <int D> std::string availableFields(const ParticleCloud<D>& c) {
@@ -318,10 +336,7 @@ void PvdCollection::reset(std::vector<std::pair<double, std::string>> entries) {
 }
 
 void PvdCollection::rewrite() const {
-  const std::string p = path(), tmp = p + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::trunc);
-    if (!o) throw UserError("cannot write '" + tmp + "'");
+  writeTextAtomically(path(), [&](std::ostream& o) {
     o << "<?xml version=\"1.0\"?>\n"
          "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
          "  <Collection>\n";
@@ -330,14 +345,7 @@ void PvdCollection::rewrite() const {
         << "\"/>\n";
     o << "  </Collection>\n"
          "</VTKFile>\n";
-    o.close();
-    if (!o) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw UserError("cannot write '" + tmp + "'");
-    }
-  }
-  commit(tmp, p);
+  });
 }
 
 std::vector<std::pair<double, std::string>> readPvdEntries(const std::string& path) {
@@ -415,10 +423,7 @@ std::string VtkSeriesWriter<D>::writePieces(double time, const ParticleCloud<D>&
   const std::string file = base + ".pvtp", path = (fs::path(pvd_.directory()) / file).string();
   if (rank != 0) return path;
   // the piece's arrays as writeVtp writes them: Float64 points (3 components), marker Int32, every field Float64
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::trunc);
-    if (!o) throw UserError("cannot write '" + tmp + "'");
+  writeTextAtomically(path, [&](std::ostream& o) {
     o << "<?xml version=\"1.0\"?>\n"
          "<VTKFile type=\"PPolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
          "  <PPolyData GhostLevel=\"0\">\n"
@@ -439,14 +444,7 @@ std::string VtkSeriesWriter<D>::writePieces(double time, const ParticleCloud<D>&
     for (int r = 0; r < ranks; ++r) o << "    <Piece Source=\"" << xmlEscape(pieceName(r)) << "\"/>\n";
     o << "  </PPolyData>\n"
          "</VTKFile>\n";
-    o.close();
-    if (!o) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw UserError("cannot write '" + tmp + "'");
-    }
-  }
-  commit(tmp, path);
+  });
   pvd_.add(time, file);
   return path;
 }
