@@ -249,7 +249,8 @@ template <int D> ParticleCloud<D> readVtpParticles(const std::string& path) {
   r->AddObserver(vtkCommand::ErrorEvent, errors);
   r->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, pipelineErrors);
   if (!r->CanReadFile(path.c_str()))
-    throw UserError("cannot read '" + path + "': not a VTK XML PolyData (.vtp or .pvtp) file");
+    throw UserError("cannot read '" + path + "': " +
+                    (pieces ? "not a VTK XML parallel PolyData (.pvtp) file" : "not a VTK XML PolyData (.vtp) file"));
   r->SetFileName(path.c_str());
   r->Update();
   vtkPolyData* poly = pieces ? parallel->GetOutput() : serial->GetOutput();
