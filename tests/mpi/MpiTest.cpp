@@ -364,7 +364,8 @@ int main(int argc, char** argv) {
   Communicator::initialise();
   ::testing::InitGoogleTest(&argc, argv);
   const Communicator comm = Communicator::world();
-  if (!comm.root()) ::testing::UnitTest::GetInstance()->listeners().Release(::testing::UnitTest::GetInstance()->listeners().default_result_printer());
+  auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
+  if (!comm.root()) delete listeners.Release(listeners.default_result_printer()); // (only rank 0 prints)
   const int failed = RUN_ALL_TESTS();
   int any = 0;
   MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_LOR, comm.comm());

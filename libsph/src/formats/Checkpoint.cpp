@@ -102,7 +102,7 @@ ByteWriter& ByteWriter::str(std::string_view s) {
   return *this;
 }
 ByteWriter& ByteWriter::f64s(const double* p, std::size_t n) {
-  bytes_.append(reinterpret_cast<const char*>(p), n * sizeof(double));
+  if (n > 0) bytes_.append(reinterpret_cast<const char*>(p), n * sizeof(double));
   return *this;
 }
 ByteWriter& ByteWriter::vec(const Eigen::VectorXd& v) {
@@ -138,6 +138,7 @@ std::string ByteReader::str() {
 }
 void ByteReader::f64s(double* p, std::size_t n) {
   if (n > remaining() / sizeof(double)) fail("truncated (" + std::to_string(n) + " values expected)");
+  if (n == 0) return; // (an empty vector's data may be null, which memcpy must not get)
   std::memcpy(p, take(n * sizeof(double)).data(), n * sizeof(double));
 }
 Eigen::VectorXd ByteReader::vec() {
