@@ -19,8 +19,8 @@ The model, per rank and step (n = N / P particles per rank, 2D, square regions):
                                                           (smoothing down and up, restriction, interpolation),
                                                           latency-bound on the coarse levels;
   it(P)        it(1) (1 + g log2 P)                       g from the measured one- and two-rank iterations.
-The whole cloud every rank builds at the start (and rank 0 gathers for the sample lines and checkpoints) is
-reported separately: it is memory, not time.
+The whole cloud every rank builds at the start (and rank 0 gathers for the sample lines and probes) is reported
+separately: it is memory, not time.
 """
 import argparse
 import math
@@ -173,13 +173,13 @@ def main():
     out.append("")
     out.append("## Before any of these: memory")
     out.append("")
-    out.append("Every rank builds the whole cloud at the start, and rank 0 gathers it for sample lines, probes and")
-    out.append("checkpoints (sph/app/IsphCase.cpp). At %.0e particles and about %.0f B per particle of the whole"
-               % (N, args.cloud_bytes))
+    out.append("Every rank builds the whole cloud at the start and reads every checkpoint piece on a restart, and rank 0")
+    out.append("gathers it for sample lines and probes (sph/app/IsphCase.cpp; VTK output and checkpoints are per rank).")
+    out.append("At %.0e particles and about %.0f B per particle of the whole" % (N, args.cloud_bytes))
     out.append("cloud's fields that is %.0f GB on every rank, besides its own region's working set (%.0f B per particle"
                % (args.cloud_bytes * N / 1e9, number(two["peak RSS B per particle"]) * 2))
-    out.append("of its own, measured on two ranks). A 1e8-particle run needs each rank to build only its region's")
-    out.append("particles, and checkpoints per rank, first.")
+    out.append("of its own, measured on two ranks). A 1e8-particle run needs each rank to build, restart and sample")
+    out.append("only its region's particles, first.")
     OUT.write_text("\n".join(out) + "\n")
     print(OUT.read_text())
 
