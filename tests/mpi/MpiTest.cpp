@@ -285,7 +285,7 @@ TEST(DistributedPressureSolver, EveryPreconditionerAndKrylovSolverMatchesTheWhol
     for (const bool gmres : {true, false}) {
       DistributedPressureSolver solver(comm, pc, gmres, 30);
       Eigen::VectorXd x = Eigen::VectorXd::Zero(rows.outer.size() - 1);
-      const DistributedSolveResult r = solver.solve(product, rows.first, rows.total, sys.ownB(comm), x, 1e-10, 2000, &rows);
+      const DistributedSolveResult r = solver.solve(product, rows.first, rows.total, sys.ownB(comm), x, 1e-10, 2000, &rows, true);
       EXPECT_TRUE(r.converged) << solver.describe();
       EXPECT_LE(r.residual, 1e-10) << solver.describe();
       EXPECT_LT(sys.error(comm, x), 1e-7) << solver.describe() << ", iterations " << r.iterations;
@@ -308,7 +308,7 @@ TEST(DistributedPressureSolver, BoomerAmgIterationsStayFlatWithTheGrid) {
       DistributedPressureSolver solver(comm, pc, true, 30);
       Eigen::VectorXd x = Eigen::VectorXd::Zero(rows.outer.size() - 1);
       const DistributedSolveResult r =
-          solver.solve(sys.product(comm, 1.0), rows.first, rows.total, sys.ownB(comm), x, 1e-8, 2000, &rows);
+          solver.solve(sys.product(comm, 1.0), rows.first, rows.total, sys.ownB(comm), x, 1e-8, 2000, &rows, true);
       EXPECT_TRUE(r.converged) << pc << " at " << side << "^2";
       iterations[pc].push_back(r.iterations);
     }
@@ -333,12 +333,13 @@ TEST(DistributedPressureSolver, ReusesItsSetUpForALaterMatrixOnTheSameRows) {
   for (const std::string pc : {"amg", "ilu0"}) {
     DistributedPressureSolver solver(comm, pc, true, 30);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(rows.outer.size() - 1);
-    EXPECT_THROW(solver.solve(first.product(comm, 1.0), rows.first, rows.total, first.ownB(comm), x, 1e-10, 500, nullptr),
+    EXPECT_THROW(solver.solve(first.product(comm, 1.0), rows.first, rows.total, first.ownB(comm), x, 1e-10, 500, &rows, false),
                  std::exception);
-    solver.solve(first.product(comm, 1.0), rows.first, rows.total, first.ownB(comm), x, 1e-10, 500, &rows);
+    solver.solve(first.product(comm, 1.0), rows.first, rows.total, first.ownB(comm), x, 1e-10, 500, &rows, true);
     x.setZero();
-    const DistributedSolveResult r =
-        solver.solve(later.product(comm, 1.0), rows.first, rows.total, later.ownB(comm), x, 1e-10, 500, nullptr);
+    const DistributedRows laterRows = later.rows(comm);
+    const DistributedSolveResult r = solver.solve(later.product(comm, 1.0), rows.first, rows.total, later.ownB(comm), x, 1e-10,
+                                                  500, solver.needsRows() ? &laterRows : nullptr, false);
     EXPECT_TRUE(r.converged) << pc;
     EXPECT_LT(later.error(comm, x), 1e-7) << pc;
     // negative control: the earlier system's solution is not this one's
@@ -355,7 +356,7 @@ TEST(DistributedPressureSolver, WithoutTheConstraintTheSolutionDiffers) {
   const DistributedRows rows = sys.rows(comm);
   DistributedPressureSolver solver(comm, "amg", true, 30);
   Eigen::VectorXd y = Eigen::VectorXd::Zero(rows.outer.size() - 1);
-  solver.solve(sys.product(comm, 0.0), rows.first, rows.total, sys.ownB(comm), y, 1e-10, 500, &rows);
+  solver.solve(sys.product(comm, 0.0), rows.first, rows.total, sys.ownB(comm), y, 1e-10, 500, &rows, true);
   EXPECT_GT(sys.error(comm, y), 1e-6);
 }
 

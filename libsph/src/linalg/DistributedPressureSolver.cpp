@@ -63,6 +63,7 @@ struct DistributedPressureSolver::Impl {
   // block, whose row k is storage[k] in hypre's local vectors
   HYPRE_Solver amg = nullptr;
   HYPRE_IJMatrix amgMatrix = nullptr;
+  hypre_ParCSRMatrix* finest = nullptr; // this solve's matrix (BoomerAMG's finest level), else the set-up's
   std::unique_ptr<PressurePreconditioner> block;
   std::vector<Index> storage;
   bool ready = false;
@@ -88,9 +89,8 @@ struct DistributedPressureSolver::Impl {
   // x = M^-1 b
   void precondition(void* b, void* x) const {
     if (boomer) {
-      HYPRE_ParCSRMatrix M = nullptr;
-      HYPRE_IJMatrixGetObject(amgMatrix, reinterpret_cast<void**>(&M));
-      HYPRE_BoomerAMGSolve(amg, M, static_cast<HYPRE_ParVector>(b), static_cast<HYPRE_ParVector>(x));
+      HYPRE_BoomerAMGSolve(amg, reinterpret_cast<HYPRE_ParCSRMatrix>(finest), static_cast<HYPRE_ParVector>(b),
+                           static_cast<HYPRE_ParVector>(x));
       return;
     }
     const double* bs = local(b);
@@ -186,6 +186,7 @@ DistributedPressureSolver::DistributedPressureSolver(const Communicator& comm, c
 DistributedPressureSolver::~DistributedPressureSolver() { impl_->release(); }
 
 bool DistributedPressureSolver::ready() const { return impl_->ready; }
+bool DistributedPressureSolver::needsRows() const { return impl_->boomer; }
 void DistributedPressureSolver::invalidate() { impl_->release(); }
 
 std::string DistributedPressureSolver::describe() const {
@@ -196,13 +197,21 @@ std::string DistributedPressureSolver::describe() const {
 
 DistributedSolveResult DistributedPressureSolver::solve(const Product& product, long long first, long long total,
                                                         const Eigen::VectorXd& bv, Eigen::VectorXd& x, double tolerance,
-                                                        int maxIterations, const DistributedRows* setUpOn) {
+                                                        int maxIterations, const DistributedRows* rows, bool refresh) {
   auto& m = *impl_;
   const Index n = bv.size();
-  SPH_CHECK(x.size() == n && (!setUpOn || (Index(setUpOn->row.size()) == n && Index(setUpOn->outer.size()) == n + 1)),
+  SPH_CHECK(x.size() == n && (!rows || (Index(rows->row.size()) == n && Index(rows->outer.size()) == n + 1)),
             "distributed pressure solve: inconsistent row data");
-  SPH_CHECK(setUpOn || m.ready, "distributed pressure solve: no set-up to reuse");
-  if (setUpOn) m.setUp(*setUpOn);
+  SPH_CHECK(refresh ? rows != nullptr : m.ready && (rows || !needsRows()),
+            "distributed pressure solve: " << (refresh ? "no rows to set up on" : m.ready ? "no rows" : "no set-up to reuse"));
+  if (refresh) m.setUp(*rows);
+  // BoomerAMG's finest level: this solve's matrix
+  HYPRE_IJMatrix current = m.boomer && !refresh ? assemble(m.comm, *rows, 0.0) : nullptr;
+  if (m.boomer) {
+    HYPRE_ParCSRMatrix M = nullptr;
+    HYPRE_IJMatrixGetObject(current ? current : m.amgMatrix, reinterpret_cast<void**>(&M));
+    m.finest = reinterpret_cast<hypre_ParCSRMatrix*>(M);
+  }
   hypre_ParVector* b = parVector(m.comm, first, total, n);
   hypre_ParVector* xp = parVector(m.comm, first, total, n);
   std::copy(bv.data(), bv.data() + n, local(b));
@@ -259,6 +268,13 @@ DistributedSolveResult DistributedPressureSolver::solve(const Product& product, 
   result.residual = sums[1] > 0 ? std::sqrt(sums[0] / sums[1]) : std::sqrt(sums[0]);
   result.converged = result.residual <= tolerance;
   m.product = nullptr;
+  if (current) { // (BoomerAMG points at its finest level: back to the set-up's, which outlives this one)
+    HYPRE_ParCSRMatrix M = nullptr;
+    HYPRE_IJMatrixGetObject(m.amgMatrix, reinterpret_cast<void**>(&M));
+    hypre_ParAMGDataAArray(reinterpret_cast<hypre_ParAMGData*>(m.amg))[0] = reinterpret_cast<hypre_ParCSRMatrix*>(M);
+    HYPRE_IJMatrixDestroy(current);
+  }
+  m.finest = nullptr;
   hypre_ParVectorDestroy(b);
   hypre_ParVectorDestroy(xp);
   return result;

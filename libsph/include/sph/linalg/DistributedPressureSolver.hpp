@@ -57,12 +57,16 @@ public:
   // y = (A + c s w^T) x on this rank's rows; x and y hold one value per row, at (its number - first).
   using Product = std::function<void(const double* x, double* y)>;
   // Collective. b and x by (row number - first), x the initial guess on entry; first and total as in
-  // DistributedRows. setUpOn: the rows to set the preconditioner up on; null: the last set-up is used (there must
-  // be one: ready()), BoomerAMG's finest level included: in the steps of the 1e5- and 1e6-particle Taylor-Green
-  // runs of sphBench that took as many iterations as this step's matrix there, for 20 % less PPE time (no
-  // matrix assembled per step).
+  // DistributedRows. refresh: set the preconditioner up on `rows`; otherwise the last set-up is used (there must
+  // be one: ready()), with this solve's rows as its finest level where it takes them (needsRows()).
   DistributedSolveResult solve(const Product& product, long long first, long long total, const Eigen::VectorXd& b,
-                               Eigen::VectorXd& x, double tolerance, int maxIterations, const DistributedRows* setUpOn);
+                               Eigen::VectorXd& x, double tolerance, int maxIterations, const DistributedRows* rows,
+                               bool refresh);
+  // Whether a solve without a refresh needs the rows: BoomerAMG smooths its finest level with the solve's matrix,
+  // as libsph's one-rank amg does. With the set-up's matrix there the Re = 100 cavity took 15.4 instead of 13.0
+  // GMRES iterations per step on two ranks (12.5 on one); on the periodic Taylor-Green step of sphBench the
+  // counts were equal and the per-solve assembly cost 20 % of the PPE time at 1e5 and 1e6 particles.
+  bool needsRows() const;
   bool ready() const;  // a set-up is there to reuse
   void invalidate();   // the rows' numbering changed (particles moved between ranks): the next solve refreshes
   // "hypre GMRES(30)+BoomerAMG", "hypre BiCGSTAB+block-Jacobi ilu0", ...

@@ -205,8 +205,8 @@ void scatter(const Eigen::VectorXd& v, const std::vector<Index>& order, Eigen::V
 // (sph/linalg/DistributedPressureSolver.hpp): the own rows, each numbered by its particle's place in the caller's
 // order (the own particles come first there) after the rows of the lower ranks, so that the numbers stay while
 // the particles keep their ranks and the preconditioner's set-up can be reused. The product is the rows' own
-// (Ac, with w . x summed over the ranks) after the copies took their owners' values of x. refresh: the
-// preconditioner is set up on these rows, where a column of a copy takes its owner's number. x: the guess on
+// (Ac, with w . x summed over the ranks) after the copies took their owners' values of x. The rows (a column of a
+// copy takes its owner's number) go to the preconditioner when it is set up (refresh) or smooths with them. x: the guess on
 // entry, the solution on the own rows on return (the copies' rows are the caller's to exchange).
 template <int D>
 DistributedSolveResult solveAcrossRanks(const StepState<D>& st, const PpeSystem& sys, const ConstrainedOperator& Ac,
@@ -231,7 +231,8 @@ DistributedSolveResult solveAcrossRanks(const StepState<D>& st, const PpeSystem&
     for (Index c = 0; c < m; ++c) ys[c] = yk[sv.inverseOrder[size_t(c)]];
   };
   DistributedRows rows;
-  if (refresh) {
+  const bool withRows = refresh || sv.distributedPressure->needsRows();
+  if (withRows) {
     rows.first = first, rows.total = total;
     Eigen::VectorXd number = Eigen::VectorXd::Constant(n, -1.0);
     for (Index c = 0; c < m; ++c) number[sv.inverseOrder[size_t(c)]] = double(first + c);
@@ -253,7 +254,7 @@ DistributedSolveResult solveAcrossRanks(const StepState<D>& st, const PpeSystem&
     }
   }
   const DistributedSolveResult result =
-      sv.distributedPressure->solve(product, first, total, b, guess, tolerance, maxIterations, refresh ? &rows : nullptr);
+      sv.distributedPressure->solve(product, first, total, b, guess, tolerance, maxIterations, withRows ? &rows : nullptr, refresh);
   for (Index c = 0; c < m; ++c) x[sv.inverseOrder[size_t(c)]] = guess[c];
   return result;
 }
