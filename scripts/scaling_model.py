@@ -6,8 +6,9 @@ docs/results/decomposedRuns.md (scripts/decomposed_study.sh), written to docs/re
     scripts/scaling_model.py --latency 2e-6 --bandwidth 1.2e10 --particles 1e8 --ranks 1000
 
 The model, per rank and step (n = N / P particles per rank, 2D, square regions):
-  compute      c_explicit n + it(P) c_iteration n        the measured per-particle costs of one rank x one thread
-                                                          (step minus PPE, and PPE per iteration);
+  compute      d_explicit n + it(P) d_iteration n        the measured per-particle costs of a rank of the
+                                                          two-rank run (step minus PPE, and PPE per iteration);
+                                                          the efficiency is against one rank x one thread's;
   halo         E (k_nb alpha) + B_copy copies(n) / beta   E exchanges per step (the measured messages per step and
                                                           neighbour), k_nb neighbour ranks (8 for square regions),
                                                           copies(n) = 4 d sqrt(n) + 4 d^2 for a halo d particles
@@ -79,6 +80,10 @@ def main():
     it1, it2 = number(one["PPE iterations"]), number(two["PPE iterations"])
     c_explicit = (step1 - ppe1) / n_big
     c_iteration = ppe1 / (it1 * n_big)
+    # a rank's own costs in a decomposed run (2 x 1: the halo's copies, hypre's one-thread V-cycle)
+    step2, ppe2 = number(two["s per step"]), number(two["ppeSolve ms"]) / 1e3
+    d_explicit = (step2 - ppe2) / (n_big / 2)
+    d_iteration = ppe2 / (it2 * n_big / 2)
     g = max(0.0, (it2 / it1 - 1.0))  # iterations' growth per doubling of the ranks
     copies2 = number(two["halo copies"])
     bytes2 = number(two["halo bytes per step"])
@@ -94,7 +99,7 @@ def main():
     it = it1 * (1 + g * math.log2(P))
     levels = args.levels or max(2, math.ceil(math.log(N / 4, 4)))
     reductions = 20 + it * (it + 3) / 2
-    compute = c_explicit * n + it * c_iteration * n
+    compute = d_explicit * n + it * d_iteration * n
 
     out = []
     out.append("# A model of the decomposed step at %.0e particles on %d ranks" % (N, P))
@@ -109,6 +114,8 @@ def main():
     out.append("|---|---|---|")
     out.append("| explicit parts per particle and step | %.3g us | (step - ppeSolve) / N, 1 x 1 |" % (c_explicit * 1e6))
     out.append("| PPE per particle and iteration | %.3g us | ppeSolve / (iterations N), 1 x 1 |" % (c_iteration * 1e6))
+    out.append("| the same on a rank of a decomposed run | %.3g us, %.3g us | 2 x 1, per own particle (the model's compute) |"
+               % (d_explicit * 1e6, d_iteration * 1e6))
     out.append("| PPE iterations, 1 and 2 ranks | %.3g, %.3g | g = %.3f more per doubling of the ranks |" % (it1, it2, g))
     out.append("| halo depth | %.2f particles | copies / (2 sqrt N), 2 x 1 (a periodic strip: two faces) |" % depth)
     out.append("| bytes per copy and step | %.0f | halo bytes per step / copies, 2 x 1 |" % bytes_per_copy)
@@ -139,7 +146,7 @@ def main():
     g_max = max(g, g_small)
     it_max = it1 * (1 + g_max * math.log2(P))
     alpha, beta = 5e-6, 1.2e10
-    step_max = (c_explicit * n + it_max * c_iteration * n + exchanges * neighbours * alpha + bytes_per_copy * copies / beta
+    step_max = (d_explicit * n + it_max * d_iteration * n + exchanges * neighbours * alpha + bytes_per_copy * copies / beta
                 + (20 + it_max * (it_max + 3) / 2) * alpha * math.ceil(math.log2(P)) + it_max * levels * 4 * neighbours * alpha)
     out.append("The iterations' growth g is measured between one and two ranks only. With the largest measured (g = %.3f,"
                % g_max)
@@ -154,7 +161,7 @@ def main():
         for q in [2 ** k for k in range(1, 24)]:
             nq = N / q
             itq = it1 * (1 + g * math.log2(q))
-            cq = c_explicit * nq + itq * c_iteration * nq
+            cq = d_explicit * nq + itq * d_iteration * nq
             cp = 4 * depth * math.sqrt(nq) + 4 * depth * depth
             t = {"halo": exchanges * neighbours * alpha + bytes_per_copy * cp / beta,
                  "global reductions": (20 + itq * (itq + 3) / 2) * alpha * math.ceil(math.log2(q)),
@@ -170,6 +177,12 @@ def main():
     out.append("")
     if order:
         out.append("The first part to stop scaling is **%s**." % order[0][0])
+    out.append("")
+    out.append("At any number of ranks, though, the largest loss is a rank's own PPE: %.3g us per particle and iteration"
+               % (d_iteration * 1e6))
+    out.append("in the decomposed run against %.3g us on one rank (hypre's V-cycle on one thread, and BoomerAMG's finest"
+               % (c_iteration * 1e6))
+    out.append("level assembled at every solve, against libsph's threaded cycle on the step's own matrix).")
     out.append("")
     out.append("## Before any of these: memory")
     out.append("")
