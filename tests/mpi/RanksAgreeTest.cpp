@@ -1,8 +1,9 @@
 // Whole cases on 2 ranks (mpirun -np 2 sphRun) against 1 rank (sphRun), particle by particle at the last output
-// (the output is in the case's order on any number of ranks), and restarts across rank counts (a checkpoint holds
-// the whole cloud). The two runs solve the same equations; their pressures differ by what the two solvers leave
-// of the PPE's residual (hypre GMRES + BoomerAMG on 2 ranks, libsph's GMRES + ilu0 on 1), so the bound follows
-// from ppe.tolerance: measured at t = 1 in the Re = 100 cavity, 2.9e-5 of max |u| at 1e-6 and 1.1e-8 at 1e-10.
+// (one rank's .vtp is in the case's order; the 2-rank .pvtp's pieces carry each particle's globalIndex), and
+// restarts across rank counts (a checkpoint's pieces hold the whole cloud). The two runs solve the same
+// equations; their pressures differ by what the two solvers leave of the PPE's residual (hypre's Krylov solver
+// with block-Jacobi ilu0 on 2 ranks, libsph's with ilu0 on 1: the cases' automatic choice), so the bound follows
+// from ppe.tolerance: measured at t = 1 in the Re = 100 cavity at 1e-10, 2.3e-9 of max |u|.
 #include "../support/CaseCopy.hpp"
 #include "../support/SphRunProcess.hpp"
 
@@ -126,8 +127,8 @@ fs::path caseWithTolerance(const std::string& name, const std::string& dest, con
 
 } // namespace
 
-// Periodic, no walls: 48 steps at ppe.tolerance 1e-8 (measured: velocity 7.3e-7, pressure 5.8e-7, position
-// 2.8e-5 dx). Negative control: one rank at tolerance 1e-4 differs from one rank at 1e-8 beyond the bound.
+// Periodic, no walls: 48 steps at ppe.tolerance 1e-8 (measured: velocity 6.5e-7, pressure 3.7e-7, position
+// 2.1e-5 dx). Negative control: one rank at tolerance 1e-4 differs from one rank at 1e-8 beyond the bound.
 TEST(RanksAgree, TaylorGreenOnTwoRanks) {
   const fs::path one = caseWithTolerance("taylorGreen", "tg1", "tolerance: 1.0e-8", "tolerance: 1.0e-8");
   const fs::path two = caseWithTolerance("taylorGreen", "tg2", "tolerance: 1.0e-8", "tolerance: 1.0e-8");
@@ -145,7 +146,7 @@ TEST(RanksAgree, TaylorGreenOnTwoRanks) {
   EXPECT_GT(std::max(control.velocity, control.pressure), 1e-5);
 }
 
-// Walls and a lid crossing the rank boundary: to t = 1 at ppe.tolerance 1e-10 (measured 1.1e-8 of max |u|).
+// Walls and a lid crossing the rank boundary: to t = 1 at ppe.tolerance 1e-10 (measured 2.3e-9 of max |u|).
 TEST(RanksAgree, CavityRe100OnTwoRanks) {
   const fs::path one = caseWithTolerance("lidDrivenCavityRe100", "c1", "tolerance: 1.0e-6", "tolerance: 1.0e-10");
   const fs::path two = caseWithTolerance("lidDrivenCavityRe100", "c2", "tolerance: 1.0e-6", "tolerance: 1.0e-10");
