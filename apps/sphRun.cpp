@@ -138,17 +138,7 @@ template <int D> int checkOutput(const Case& c) {
   } else {
     try { // the newest one must be intact: a killed writer leaves only a .tmp file behind
       const std::string path = dir.list().back();
-      const Checkpoint ck = readCheckpoint(path);
-      if (ck.has("pieces")) { // a decomposed run's: and each rank's piece
-        ByteReader r(ck.block("pieces", path), path + ": block 'pieces'");
-        const std::uint32_t pieces = r.u32();
-        for (std::uint32_t q = 0; q < pieces; ++q) {
-          const std::string piece = dir.piecePath(path, int(q));
-          decodeParticles<D>(readCheckpoint(piece).block("particles", piece), piece);
-        }
-      } else {
-        decodeParticles<D>(ck.block("particles", path), path);
-      }
+      checkpointParticles<D>(dir, path, readCheckpoint(path)); // (a decomposed run's: every piece too)
       std::cout << "checkpoint OK: " << path << "\n";
     } catch (const UserError& e) {
       std::cerr << "sphRun: " << e.what() << "\n";

@@ -59,9 +59,7 @@ DecomposedSolver<D>::DecomposedSolver(const Registry& reg, IsphSettings<D> s, Pa
   prepare();
   // the own particles and the whole cloud get the fields the solver added (velocity, pressure, shift, ...), as
   // IsphSolver's cloud does
-  std::vector<Index> first(size_t(halo_->owned()));
-  std::iota(first.begin(), first.end(), Index(0));
-  own_ = selectParticles(local_, first);
+  keepOwnParticles();
   for (const auto& [name, f] : local_.scalars)
     if (!internalField(name)) global.scalar(name);
   for (const auto& [name, f] : local_.vectors) global.vector(name);
@@ -84,6 +82,12 @@ template <int D> void DecomposedSolver<D>::prepare() {
   solver_->setCarriedState(carried);
 }
 
+template <int D> void DecomposedSolver<D>::keepOwnParticles() {
+  std::vector<Index> mine(size_t(halo_->owned()));
+  std::iota(mine.begin(), mine.end(), Index(0));
+  own_ = selectParticles(local_, mine); // (between steps the own particles come first)
+}
+
 template <int D> void DecomposedSolver<D>::setTime(double t, long step) {
   time_ = t, step_ = step;
   solver_->setTime(t, step);
@@ -95,9 +99,7 @@ template <int D> StepInfo DecomposedSolver<D>::step() {
   const CarriedState after = solver_->carriedState();
   time_ = after.time, step_ = after.step, lastDt_ = after.lastDt;
   preconditionerAge_ = after.preconditionerAge, preconditionerIterations_ = after.preconditionerIterations;
-  std::vector<Index> mine(size_t(halo_->owned()));
-  std::iota(mine.begin(), mine.end(), Index(0));
-  own_ = selectParticles(local_, mine); // (between steps the own particles come first)
+  keepOwnParticles();
   own_.scalar(kGuess) = after.pressureGuess.head(halo_->owned());
   own_.scalar(kLast) = after.lastPressure.head(halo_->owned());
   // the health check's neighbour counts go with the particles (no free surface on several ranks: the driver

@@ -148,32 +148,15 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
       throw UserError("cannot restart from " + source + ": " + why,
                       "restore the old settings, run without --restart to start afresh, or add --force-restart");
     if (!why.empty()) log << "restart: forced (--force-restart) although " << why << "\n";
-    ParticleCloud<D> saved;
-    if (ck.has("pieces")) { // a decomposed run's: every rank's own particles in a piece (read on every rank)
-      ByteReader r(ck.block("pieces", source), source + ": block 'pieces'");
-      const std::uint32_t pieces = r.u32();
-      r.expectEnd();
-      ParticleCloud<D> all;
-      for (std::uint32_t q = 0; q < pieces; ++q) {
-        const std::string piece = checkpoints.piecePath(path, int(q));
-        const Checkpoint part = readCheckpoint(piece);
-        if (part.header.configurationHash != ck.header.configurationHash)
-          throw UserError("checkpoint piece '" + piece + "' belongs to another run than '" + path + "'");
-        const ParticleCloud<D> p = decodeParticles<D>(part.block("particles", "checkpoint piece '" + piece + "'"), piece);
-        if (q == 0) all = p;
-        else all.append(p);
-      }
-      if (all.size() != cloud.size())
-        throw UserError(source + ": its pieces hold " + std::to_string(all.size()) + " particles, the case builds " +
-                        std::to_string(cloud.size()), "the geometry changed; run without --restart");
-      saved = cloud;
-      placeInCaseOrder<D>(all, saved, &resumedGuess, &resumedLast);
-    } else {
-      saved = decodeParticles<D>(ck.block("particles", source), source);
-    }
+    ParticleCloud<D> saved = checkpointParticles<D>(checkpoints, path, ck);
     if (saved.size() != cloud.size())
       throw UserError(source + ": " + std::to_string(saved.size()) + " particles, the case builds " +
                       std::to_string(cloud.size()), "the geometry changed; run without --restart");
+    if (ck.has("pieces")) { // a decomposed run's: every rank's own particles, in the case's order again
+      ParticleCloud<D> placed = cloud;
+      placeInCaseOrder<D>(saved, placed, &resumedGuess, &resumedLast);
+      saved = std::move(placed);
+    }
     if (cloud.hasVector("boundaryPoint") && !saved.hasVector("boundaryPoint")) // walls do not move
       saved.vector("boundaryPoint") = cloud.vector("boundaryPoint");
     cloud = std::move(saved);
@@ -335,11 +318,13 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   // A decomposed run's checkpoint: every rank writes its own particles (with the warm start) as a piece, then
   // rank 0 the rest, which names the number of pieces; a restart on any number of ranks reads them all.
   auto writeCheckpointNow = [&](const std::string& why) {
+    CheckpointHeader header;
+    header.libsphVersion = SPH_VERSION_STRING;
+    header.configurationHash = identity.configurationHash();
+    header.plugins = identity.plugins;
     if constexpr (decomposed) {
       Checkpoint piece;
-      piece.header.libsphVersion = SPH_VERSION_STRING;
-      piece.header.configurationHash = identity.configurationHash();
-      piece.header.plugins = identity.plugins;
+      piece.header = header;
       piece.add("particles", encodeParticles<D>(solver.ownParticles()));
       std::string failed;
       try {
@@ -363,9 +348,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     st.logBytes = std::uint64_t(steplog.tellp());
     st.wallBefore = wallSeconds();
     Checkpoint ck;
-    ck.header.libsphVersion = SPH_VERSION_STRING;
-    ck.header.configurationHash = identity.configurationHash();
-    ck.header.plugins = identity.plugins;
+    ck.header = header;
     ck.add("configuration", identity.configuration);
     if constexpr (decomposed) ck.add("pieces", ByteWriter().u32(std::uint32_t(comm.size())).take());
     else ck.add("particles", encodeParticles<D>(cloud));

@@ -369,4 +369,26 @@ std::pair<std::string, Checkpoint> CheckpointDirectory::newestValid(std::ostream
                               : "every checkpoint there is corrupt");
 }
 
+template <int D>
+ParticleCloud<D> checkpointParticles(const CheckpointDirectory& dir, const std::string& path, const Checkpoint& ck) {
+  const std::string source = "checkpoint '" + path + "'";
+  if (!ck.has("pieces")) return decodeParticles<D>(ck.block("particles", source), source);
+  ByteReader r(ck.block("pieces", source), source + ": block 'pieces'");
+  const std::uint32_t pieces = r.u32();
+  r.expectEnd();
+  ParticleCloud<D> all;
+  for (std::uint32_t q = 0; q < pieces; ++q) {
+    const std::string piece = dir.piecePath(path, int(q));
+    const Checkpoint part = readCheckpoint(piece);
+    if (part.header.configurationHash != ck.header.configurationHash)
+      throw UserError("checkpoint piece '" + piece + "' belongs to another run than '" + path + "'");
+    const ParticleCloud<D> p = decodeParticles<D>(part.block("particles", "checkpoint piece '" + piece + "'"), piece);
+    if (q == 0) all = p;
+    else all.append(p);
+  }
+  return all;
+}
+template ParticleCloud<2> checkpointParticles<2>(const CheckpointDirectory&, const std::string&, const Checkpoint&);
+template ParticleCloud<3> checkpointParticles<3>(const CheckpointDirectory&, const std::string&, const Checkpoint&);
+
 } // namespace sph

@@ -82,6 +82,7 @@ public:
 
 private:
   void prepare(); // the working cloud, halo and solver of the next step, from the own particles
+  void keepOwnParticles(); // own_ = the working cloud's own particles, with every field it has
   // On the root: the values of `fields` (per own particle) of every rank, in the case's order; elsewhere empty.
   std::vector<Eigen::VectorXd> inCaseOrder(const std::vector<Eigen::VectorXd>& fields) const;
   const Registry& registry_;

@@ -130,4 +130,9 @@ private:
   int keep_;
 };
 
+// The particles of checkpoint `ck`, read from `path` in `dir`: its block "particles", or a decomposed run's pieces
+// one after another (each particle with its globalIndex; a piece of another run is refused).
+template <int D>
+ParticleCloud<D> checkpointParticles(const CheckpointDirectory& dir, const std::string& path, const Checkpoint& ck);
+
 } // namespace sph
