@@ -24,8 +24,8 @@ std::vector<std::string> created(const IsphSettings<2>& s, bool walls) {
 TEST(StepModule, TableIsInStepOrder) {
   std::vector<std::string> names;
   for (const auto& e : stepModules<2>()) names.push_back(e.name);
-  const std::vector<std::string> expected{"midpoint", "neighbours", "freeSurface", "densityRelaxation", "stencils", "positiveLaplacian", "spray",
-                                          "shiftingGradient", "walls", "viscosity", "bodyForce", "projection", "shifting", "domain"};
+  const std::vector<std::string> expected{"midpoint", "neighbours", "freeSurface", "densityRelaxation", "surfaceCollision", "stencils", "positiveLaplacian",
+                                          "spray", "shiftingGradient", "walls", "viscosity", "bodyForce", "projection", "shifting", "domain"};
   EXPECT_EQ(names, expected);
   ASSERT_EQ(stepModules<3>().size(), stepModules<2>().size());
 }
@@ -50,6 +50,11 @@ TEST(StepModule, AScenePaysOnlyForWhatItNeeds) {
   EXPECT_EQ(created(s, true), (std::vector<std::string>{"neighbours", "freeSurface", "densityRelaxation", "stencils",
                                                         "positiveLaplacian", "spray", "shiftingGradient", "walls", "viscosity",
                                                         "bodyForce", "projection", "shifting", "domain"}));
+  s.parameters.set("surfaceCollision.enabled", true); // collisions of the surface and spray particles
+  EXPECT_EQ(created(s, true), (std::vector<std::string>{"neighbours", "freeSurface", "densityRelaxation", "surfaceCollision",
+                                                        "stencils", "positiveLaplacian", "spray", "shiftingGradient", "walls",
+                                                        "viscosity", "bodyForce", "projection", "shifting", "domain"}));
+  s.parameters.set("surfaceCollision.enabled", false);
   s.ppeLaplacian = "EDGE_CUBIC"; // some rows beyond the neighbour list: nothing of NORMAL's to blend them with
   EXPECT_THROW(created(s, true), UserError);
 }

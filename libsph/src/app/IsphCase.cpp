@@ -242,7 +242,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   VtkSeriesWriter<D> vtk(c.path("VTK"), c.name());
   std::vector<std::string> fields = c.control.writeFields;
   const bool freeSurface = solver.runs("freeSurface"), densityRelaxation = solver.runs("densityRelaxation"),
-             positiveLaplacian = solver.runs("positiveLaplacian"),
+             positiveLaplacian = solver.runs("positiveLaplacian"), collisions = solver.runs("surfaceCollision"),
              limitedTies = solver.runs("walls") && c.solver.number("wallInterpolationLimit") < 1e300;
   Probes<D> probes(c, s.hOverDx * s.dx);
   if (fields.empty()) {
@@ -286,7 +286,8 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
       steplog.open(logPath, std::ios::trunc);
       steplog << "step,time,dt,kinetic_energy,max_speed,ppe_iterations,ppe_residual,ill_conditioned_rows,wall_reflections,seconds"
               << (freeSurface ? ",fluid_volume" : "") << (densityRelaxation ? ",density_error" : "")
-              << (positiveLaplacian ? ",positive_laplacian_rows" : "") << (limitedTies ? ",limited_wall_ties" : "") << "\n";
+              << (positiveLaplacian ? ",positive_laplacian_rows" : "") << (limitedTies ? ",limited_wall_ties" : "")
+              << (collisions ? ",colliding_particles" : "") << "\n";
     }
   }
 
@@ -397,6 +398,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     if (densityRelaxation) steplog << ',' << info.densityError;
     if (positiveLaplacian) steplog << ',' << info.positiveLaplacianRows;
     if (limitedTies) steplog << ',' << info.limitedWallTies;
+    if (collisions) steplog << ',' << info.collidingParticles;
     steplog << '\n';
 
     HealthVerdict health; // (a decomposed run: each rank's own particles, the whole cloud's on the root when any fails)

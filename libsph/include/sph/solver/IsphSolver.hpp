@@ -128,6 +128,7 @@ struct StepInfo {
   double densityError = -1;           // density relaxation: the largest |rho_i / rho_0 - 1| (DensityRelaxation.cpp)
   Index limitedWallTies = 0;          // wall mirror points whose weights met the Lebesgue limit (Walls.cpp)
   Index positiveLaplacianRows = 0;    // PPE Laplacian rows blended with a positive model's (PositiveLaplacian.cpp)
+  Index collidingParticles = 0;       // particles in a surface collision (SurfaceCollision.cpp)
   StepTimings timings;
 };
 
