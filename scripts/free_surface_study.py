@@ -9,10 +9,11 @@ Runs, on 2 threads, one run at a time:
   - cases/damBreak2D at a / dx = 25 and 50 (the shipped case), to T = t sqrt(2 g / a) = --end-T (default: the
     case's own end, T = 20), and at a / dx = 100 to T = 2.7 (through the Martin & Moyce points: the front's
     convergence with the spacing);
-  - the dam break at a / dx = 50 to T = 5 with the density relaxation of the stabilised ISPH (densityRelaxation
-    0.03, 0.1, 0.2): volume drift and front;
-  - the dam break to T = 20 at both resolutions with one of its settings changed (no wallInterpolationLimit, no
-    positiveLaplacian, positiveLaplacian ratio 0, the NORMAL Laplacian, densityRelaxation 0.1): how far each gets;
+  - the dam break at a / dx = 50 to T = 5 with the density relaxation of the stabilised ISPH at 0, 0.03 and 0.2
+    instead of the case's 0.1: volume drift and front;
+  - the dam break to T = 20 at both resolutions with one of its settings changed (no surfaceCollision, its
+    distance 0.7, no densityRelaxation, neither, no wallInterpolationLimit, no positiveLaplacian, the NORMAL
+    Laplacian): how far each gets, and its volume drift;
 and writes docs/results/hydrostaticTank.{md,png} and docs/results/damBreak2D.{md,png}: the tank's pressure error
 per layer, speed, flatness and volume; the dam break's surge front Z = z / a against T with every Martin & Moyce
 (1952) point with Z < 4, the far-wall pressures, the volume drift and the wall time. A run the health guard stops
@@ -180,14 +181,17 @@ def dam_break_case(folder, per_a, end_T):
 
 # The dam break to T = 20 with one setting changed: (name, file, pattern, replacement).
 VARIANTS = [("as shipped", None, None, None),
+            ("no surfaceCollision", "system/solver.yaml", r"^surfaceCollision: .*\n", ""),
+            ("surfaceCollision distance 0.7", "system/solver.yaml", r"distance: 0\.5\}", "distance: 0.7}"),
+            ("no densityRelaxation", "system/solver.yaml", r"^densityRelaxation: .*\n", ""),
+            ("neither of the two", "system/solver.yaml", r"^densityRelaxation: .*\nsurfaceCollision: .*\n", ""),
             ("no wallInterpolationLimit", "system/solver.yaml", r"^wallInterpolationLimit: 5", "wallInterpolationLimit: 1e300"),
             ("no positiveLaplacian", "system/solver.yaml", r"^positiveLaplacian: \{enabled: true", "positiveLaplacian: {enabled: false"),
-            ("positiveLaplacian ratio 0", "system/solver.yaml", r"ratio: 0\.1\}", "ratio: 0}"),
-            ("laplacian NORMAL", "system/schemes.yaml", r"^laplacian: FULL_INVERSE2", "laplacian: NORMAL"),
-            ("densityRelaxation 0.1", "system/solver.yaml", r"^wallClearance:", "densityRelaxation: 0.1\nwallClearance:")]
+            ("laplacian NORMAL", "system/schemes.yaml", r"^laplacian: FULL_INVERSE2", "laplacian: NORMAL")]
 FINE_END_T = 2.7  # the a / dx = 100 run's end: past the last Martin & Moyce point with Z < 4 (T = 2.55)
-# The density relaxation of the stabilised ISPH (Asai et al. 2012) at a / dx = 50 to the dam break's end: alpha.
-RELAXATIONS = [0.03, 0.1, 0.2]
+# The density relaxation of the stabilised ISPH (Asai et al. 2012) at a / dx = 50 to T = 5: alpha (the case's is 0.1).
+RELAXATIONS = [0.0, 0.03, 0.2]
+SHIPPED_RELAXATION = 0.1
 RELAXATION_END_T = 5.0
 
 
@@ -210,7 +214,7 @@ def until(r, end_T):
 
 def relaxation(out, no_run, ref, shipped):
     """Markdown rows: the dam break at a / dx = 50 to T = 5 with densityRelaxation alpha, against the shipped run
-    (alpha 0) up to T = 5."""
+    (alpha 0.1) up to T = 5."""
     import numpy as np
     points = [(T, Z) for T, Z in ref if Z < 4]
     end_T = RELAXATION_END_T
@@ -219,17 +223,17 @@ def relaxation(out, no_run, ref, shipped):
             "| alpha | reached T | steps | volume drift (max) | largest density error | " +
             " | ".join(f"front at T = {T:.2f}" for T, _ in points) + " |",
             "|---|---|---|---|---|" + "---|" * len(points)]
-    runs = [(0.0, until(shipped, end_T))]
+    runs = [(SHIPPED_RELAXATION, until(shipped, end_T))]
     for alpha in RELAXATIONS:
         folder = os.path.join(out, f"damBreak2D_50_densityRelaxation{alpha}")
 
         def prepare():
             dam_break_case(folder, 50, end_T)
-            edit(os.path.join(folder, "system", "solver.yaml"), r"^wallClearance:", f"densityRelaxation: {alpha}\nwallClearance:")
+            edit(os.path.join(folder, "system", "solver.yaml"), r"^densityRelaxation: [0-9.]+", f"densityRelaxation: {alpha}")
         code = run_once(folder, no_run, prepare)[0]
         runs.append((alpha, dict(code=code, probes=table(os.path.join(folder, "postProcessing", "probes.csv")),
                                  log=table(os.path.join(folder, "postProcessing", "log.csv")))))
-    for alpha, r in runs:
+    for alpha, r in sorted(runs, key=lambda run: run[0]):
         v = np.array(r["log"]["fluid_volume"])
         error = max(r["log"]["density_error"]) if "density_error" in r["log"] else None
         fronts = [front_at(r["probes"], T) for T, _ in points]
@@ -244,7 +248,8 @@ def relaxation(out, no_run, ref, shipped):
 def stability(out, no_run, shipped):
     """Markdown rows: how far each variant gets towards T = 20 at a / dx = 25 and 50 (shipped: per a / dx, the
     folder of the main run, when that ran to T = 20)."""
-    rows = ["", "How far the run gets towards T = 20 (the health guard's stop, or the end):", "",
+    rows = ["", "How far the run gets towards T = 20 (the health guard's stop, or the end), the largest volume drift on the "
+            "way and the steps taken:", "",
             "| setting | a / dx = 25 | a / dx = 50 |", "|---|---|---|"]
     for name, file, pattern, replacement in VARIANTS:
         cells = []
@@ -258,8 +263,10 @@ def stability(out, no_run, shipped):
                 if file:
                     edit(os.path.join(folder, file), pattern, replacement)
             code = run_once(folder, no_run, prepare)[0]
-            T = table(os.path.join(folder, "postProcessing", "log.csv"))["time"][-1] * T_SCALE
-            cells.append(f"T = {T:.2f}" + (" (end)" if code == 0 else " (stopped)"))
+            log = table(os.path.join(folder, "postProcessing", "log.csv"))
+            v = [x / log["fluid_volume"][0] - 1 for x in log["fluid_volume"]]
+            cells.append(f"T = {log['time'][-1] * T_SCALE:.2f}" + (" (end)" if code == 0 else " (stopped)") +
+                         f", drift {100 * max(abs(x) for x in v):.2f} %, {len(v)} steps")
         rows.append(f"| {name} | " + " | ".join(cells) + " |")
     return rows
 

@@ -394,21 +394,29 @@ TEST(Regression, HydrostaticTankWithTheCentreConditionIsHalfASpacingShort) {
   EXPECT_NEAR(pressure.max, 0.0125, 0.001);
 }
 
-// The dam break of cases/damBreak2D at a / dx = 25, to T = 5, through the impact on the far wall: no guard stop
-// (without freeSurface.repulsion it stops at T = 4.1), the front starts at the column's face (Z = 1) and only
-// advances until it reaches the far wall, and the fluid volume drifts by less than 2 % (measured 1.6 %). The run to
-// T = 20 at a / dx = 50 is in the stability-long suite (DamBreakLongTest.cpp).
-TEST(Regression, DamBreakCoarseRunsThroughTheImpactWithItsVolume) {
-  const auto dir = freshCopy("damBreak2D");
-  ASSERT_TRUE(test::replaceOnce(dir / "system/controlDict.yaml", "endTime: 1.0795", "endTime: 0.2698")); // T = 5
-  ASSERT_TRUE(test::replaceOnce(dir / "constant/geometry.yaml", "spacing: 0.001143", "spacing: 0.002286"));
+// The dam break of cases/damBreak2D at a / dx = 25 to T = 5, through the impact on the far wall, in a copy named
+// `name`; the text `from` of the copy's solver.yaml is replaced by `to` first (empty: as shipped).
+fs::path coarseDamBreak(const std::string& name, const std::string& from = "", const std::string& to = "") {
+  const auto dir = test::caseCopy("damBreak2D", "regression/" + name, {});
+  EXPECT_TRUE(test::replaceOnce(dir / "system/controlDict.yaml", "endTime: 1.0795", "endTime: 0.2698")); // T = 5
+  EXPECT_TRUE(test::replaceOnce(dir / "constant/geometry.yaml", "spacing: 0.001143", "spacing: 0.002286"));
+  if (!from.empty()) EXPECT_TRUE(test::replaceOnce(dir / "system/solver.yaml", from, to));
   std::stringstream text;
   text << std::ifstream(dir / "constant/geometry.yaml").rdbuf();
   std::string g = text.str();
-  for (auto [from, to] : {std::pair<std::string, std::string>{"-0.003429", "-0.006858"}, {"0.232029", "0.235458"}})
-    for (size_t at; (at = g.find(from)) != std::string::npos;) g.replace(at, from.size(), to);
+  for (auto [f, t] : {std::pair<std::string, std::string>{"-0.003429", "-0.006858"}, {"0.232029", "0.235458"}})
+    for (size_t at; (at = g.find(f)) != std::string::npos;) g.replace(at, f.size(), t);
   std::ofstream(dir / "constant/geometry.yaml") << g;
   runCase(dir);
+  return dir;
+}
+
+// The coarse dam break as shipped: no guard stop (without freeSurface.repulsion it stops at T = 4.1), the front
+// starts at the column's face (Z = 1) and only advances until it reaches the far wall, and the fluid volume drifts
+// by less than 0.8 % (measured 0.49 %; 0.5 % is the target of the shipped a / dx = 50). The run to T = 20 at a / dx = 50 is in the stability-long
+// suite (DamBreakLongTest.cpp).
+TEST(Regression, DamBreakCoarseRunsThroughTheImpactWithItsVolume) {
+  const auto dir = coarseDamBreak("damBreak2D");
   const test::CsvTable probes = test::readCsvTable(dir / "postProcessing/probes.csv");
   const auto front = probes.column("front");
   ASSERT_GE(front.size(), 100u);
@@ -416,7 +424,16 @@ TEST(Regression, DamBreakCoarseRunsThroughTheImpactWithItsVolume) {
   EXPECT_NEAR(front.front(), a, 1e-12);
   for (size_t k = 1; k < front.size() && front[k - 1] < 3.9 * a; ++k) EXPECT_GE(front[k], front[k - 1] - 1e-12) << "row " << k;
   EXPECT_GT(front.back(), 3.9 * a); // reached the far wall
-  EXPECT_LT(volumeDrift(dir), 0.02);
+  std::cout << "dam break, a / dx = 25, to T = 5: volume drift " << volumeDrift(dir) << "\n";
+  EXPECT_LT(volumeDrift(dir), 0.008);
+}
+
+// Negative control: without the density relaxation the divergence-free projection lets the volume drift by more
+// than 1 % (measured 1.28 %), which the test above would catch.
+TEST(Regression, DamBreakCoarseWithoutDensityRelaxationDrifts) {
+  const auto dir = coarseDamBreak("damBreak2DNoRelaxation", "\ndensityRelaxation: 0.1 ", "\n# ");
+  std::cout << "dam break without densityRelaxation, a / dx = 25, to T = 5: volume drift " << volumeDrift(dir) << "\n";
+  EXPECT_GT(volumeDrift(dir), 0.01);
 }
 
 // freeSurface.pressure is the surface's pressure: with p_s = 0.5 rho g H the tank's pressure is p_s + rho g (H - y).

@@ -1,10 +1,13 @@
 // Hard case (label stability-long): Martin & Moyce's dam break as shipped (cases/damBreak2D, a / dx = 50) to
 // T = t sqrt(2 g / a) = 20, through the impact on the far wall, the run-up, the overturning wave's plunge and the
-// splashes: it must finish (exit 0, no guard stop) with every step finite and every speed below 10 sqrt(2 g 2a)
-// = 15 m/s (measured when written: 11.6 m/s, in a splash). The negative control, the same case without
-// wallInterpolationLimit and positiveLaplacian, is stopped by the health guard (measured: T = 6.75, 152 m/s in the
-// spray along the far wall). About 6 minutes on one core for both.
+// splashes: it must finish (exit 0, no guard stop) with every step finite, every speed below 10 sqrt(2 g 2a)
+// = 15 m/s (measured SPH_LONG_SPEED_NOTE) and the fluid volume within 0.5 % of its start at every step (measured
+// SPH_LONG_DRIFT_NOTE). Two negative controls: without surfaceCollision two surface particles of a thin sheet meet
+// and the health guard stops the run (measured SPH_LONG_NOCOLLISION_NOTE); without wallInterpolationLimit and
+// positiveLaplacian it stops too (measured SPH_LONG_UNLIMITED_NOTE). About SPH_LONG_MINUTES minutes on one core for
+// all three.
 #include "../HardCaseRun.hpp"
+#include "../../support/CsvTable.hpp"
 
 using namespace sph::test;
 
@@ -28,6 +31,21 @@ TEST(StabilityLong, DamBreakToT20FinishesWithBoundedSpeeds) {
   expectBoundedAndFinite(r, 10 * kFreeFallSpeed);
   ASSERT_FALSE(r.steps.empty());
   EXPECT_GT(r.steps.back().time * kT, 19.99);
+  const CsvTable log = readCsvTable(r.dir / "postProcessing/log.csv");
+  const auto v = log.column("fluid_volume");
+  ASSERT_FALSE(v.empty());
+  double drift = 0;
+  for (double x : v) drift = std::max(drift, std::abs(x / v.front() - 1));
+  std::cout << "dam break to T = 20: largest volume drift " << drift << "\n";
+  EXPECT_LT(drift, 0.005);
+}
+
+TEST(StabilityLong, DamBreakWithoutCollisionsIsStoppedByTheGuard) {
+  const HardCaseRun r = runHardCase("damBreak2D", "damBreakToT20NoCollisions", {},
+                                    [](const fs::path& dir) { removeLine(dir / "system/solver.yaml", "surfaceCollision:"); });
+  expectGuardStop(r, "");
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_LT(r.steps.back().time * kT, 20.0);
 }
 
 TEST(StabilityLong, DamBreakWithoutTheLimitsIsStoppedByTheGuard) {
