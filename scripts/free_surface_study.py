@@ -255,14 +255,15 @@ def stability(out, no_run, shipped):
         cells = []
         for per_a in (25, 50):
             folder = os.path.join(out, f"damBreak2D_T20_{per_a}_{name.replace(' ', '_').replace('/', '')}")
-            if file is None and per_a in shipped:
+            reuse = file is None and per_a in shipped  # the main run of this spacing: read back, not run again
+            if reuse:
                 folder = shipped[per_a]
 
             def prepare():
                 dam_break_case(folder, per_a, 20.0)
                 if file:
                     edit(os.path.join(folder, file), pattern, replacement)
-            code = run_once(folder, no_run, prepare)[0]
+            code = run_once(folder, no_run or reuse, prepare)[0]
             log = table(os.path.join(folder, "postProcessing", "log.csv"))
             v = [x / log["fluid_volume"][0] - 1 for x in log["fluid_volume"]]
             cells.append(f"T = {log['time'][-1] * T_SCALE:.2f}" + (" (end)" if code == 0 else " (stopped)") +

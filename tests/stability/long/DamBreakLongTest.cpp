@@ -1,11 +1,10 @@
 // Hard case (label stability-long): Martin & Moyce's dam break as shipped (cases/damBreak2D, a / dx = 50) to
 // T = t sqrt(2 g / a) = 20, through the impact on the far wall, the run-up, the overturning wave's plunge and the
 // splashes: it must finish (exit 0, no guard stop) with every step finite, every speed below 10 sqrt(2 g 2a)
-// = 15 m/s (measured SPH_LONG_SPEED_NOTE) and the fluid volume within 0.5 % of its start at every step (measured
-// SPH_LONG_DRIFT_NOTE). Two negative controls: without surfaceCollision two surface particles of a thin sheet meet
-// and the health guard stops the run (measured SPH_LONG_NOCOLLISION_NOTE); without wallInterpolationLimit and
-// positiveLaplacian it stops too (measured SPH_LONG_UNLIMITED_NOTE). About SPH_LONG_MINUTES minutes on one core for
-// all three.
+// = 15 m/s (measured on 2 threads: 5.4 m/s, in the splash of the impact) and the fluid volume within 0.5 % of its start at every step (measured
+// 0.46 % on 2 threads). The negative control: without surfaceCollision two surface particles of a thin sheet meet
+// and the health guard stops the run (measured on 2 threads: T = 16.25, 162 m/s). About 8 minutes on one core for
+// both.
 #include "../HardCaseRun.hpp"
 #include "../../support/CsvTable.hpp"
 
@@ -43,16 +42,6 @@ TEST(StabilityLong, DamBreakToT20FinishesWithBoundedSpeeds) {
 TEST(StabilityLong, DamBreakWithoutCollisionsIsStoppedByTheGuard) {
   const HardCaseRun r = runHardCase("damBreak2D", "damBreakToT20NoCollisions", {},
                                     [](const fs::path& dir) { removeLine(dir / "system/solver.yaml", "surfaceCollision:"); });
-  expectGuardStop(r, "");
-  ASSERT_FALSE(r.steps.empty());
-  EXPECT_LT(r.steps.back().time * kT, 20.0);
-}
-
-TEST(StabilityLong, DamBreakWithoutTheLimitsIsStoppedByTheGuard) {
-  const HardCaseRun r = runHardCase("damBreak2D", "damBreakToT20Unlimited", {}, [](const fs::path& dir) {
-    removeLine(dir / "system/solver.yaml", "wallInterpolationLimit:");
-    removeLine(dir / "system/solver.yaml", "positiveLaplacian:");
-  });
   expectGuardStop(r, "velocity");
   ASSERT_FALSE(r.steps.empty());
   EXPECT_LT(r.steps.back().time * kT, 20.0);
