@@ -334,7 +334,7 @@ def dam_break(out, no_run, end_T):
         md.append(f"| {Z:.3f} | " + " | ".join(cells) + " |")
     md += ["", f"dT lies between {min(offsets):+.3f} and {max(offsets):+.3f} (t = dT / sqrt(2 g / a) = "
            f"{1000 * min(offsets) / T_SCALE:.0f}-{1000 * max(offsets) / T_SCALE:.0f} ms) at every point and spacing: the "
-           "front moves at the experiment's speed, a constant time behind it, which is what a later start of the "
+           "front moves at the experiment's speed, a constant time ahead of it, which is what a later start of the "
            "experiment's collapse (the release of the column) would give. The comparison above is not shifted by it."]
     md += relaxation(out, no_run, ref, runs[1])
     md += stability(out, no_run, {r["per_a"]: r["folder"] for r in runs
