@@ -352,16 +352,6 @@ TEST(Regression, NavierSlipPluginGivesTheSlipChannelProfile) {
   expectProfileNotControl(d, "Navier slip", "slipChannel", "noSlipChannel");
 }
 
-namespace {
-// The fluid_volume column of log.csv (free-surface runs): its largest relative change from the first step.
-double volumeDrift(const fs::path& dir) {
-  const test::CsvTable log = test::readCsvTable(dir / "postProcessing/log.csv");
-  const auto v = log.column("fluid_volume");
-  double drift = 0;
-  for (double x : v) drift = std::max(drift, std::abs(x / v.front() - 1));
-  return v.empty() ? INFINITY : drift;
-}
-} // namespace
 
 // The still tank of cases/hydrostaticTank (depth H = 1, g = 1, rho = 1; walls above the water) to t sqrt(g/H) = 20:
 // the pressure is rho g (H - y) at every fluid particle and the water stays at rest (the case's README).
@@ -373,7 +363,7 @@ TEST(Regression, HydrostaticTankStaysAtRestWithHydrostaticPressure) {
   std::cout << "hydrostatic tank: pressure deviation RMS " << pressure.rms << ", max " << pressure.max << " rho g H\n";
   EXPECT_LT(pressure.max, 1e-3); // every fluid particle, the surface layer included
   EXPECT_LT(test::maxSpeedOf(test::readStepLog(dir / "postProcessing/log.csv")), 1e-3);
-  EXPECT_LT(volumeDrift(dir), 1e-4);
+  EXPECT_LT(test::volumeDrift(dir), 1e-4);
   const test::CsvTable probes = test::readCsvTable(dir / "postProcessing/probes.csv");
   ASSERT_GE(probes.rows.size(), 150u); // a row at the first step at least 0.1 after the last
   const double dx = 0.025;
@@ -413,8 +403,8 @@ fs::path coarseDamBreak(const std::string& name, const std::string& from = "", c
 
 // The coarse dam break as shipped: no guard stop (without freeSurface.repulsion it stops at T = 4.1), the front
 // starts at the column's face (Z = 1) and only advances until it reaches the far wall, and the fluid volume drifts
-// by less than 0.8 % (measured 0.49 %; 0.5 % is the target of the shipped a / dx = 50). The run to T = 20 at a / dx = 50 is in the stability-long
-// suite (DamBreakLongTest.cpp).
+// by less than 0.8 % (measured 0.49 %; 0.5 % is the target of the shipped a / dx = 50). The run to T = 20 at
+// a / dx = 50 is in the stability-long suite (DamBreakLongTest.cpp).
 TEST(Regression, DamBreakCoarseRunsThroughTheImpactWithItsVolume) {
   const auto dir = coarseDamBreak("damBreak2D");
   const test::CsvTable probes = test::readCsvTable(dir / "postProcessing/probes.csv");
@@ -424,16 +414,16 @@ TEST(Regression, DamBreakCoarseRunsThroughTheImpactWithItsVolume) {
   EXPECT_NEAR(front.front(), a, 1e-12);
   for (size_t k = 1; k < front.size() && front[k - 1] < 3.9 * a; ++k) EXPECT_GE(front[k], front[k - 1] - 1e-12) << "row " << k;
   EXPECT_GT(front.back(), 3.9 * a); // reached the far wall
-  std::cout << "dam break, a / dx = 25, to T = 5: volume drift " << volumeDrift(dir) << "\n";
-  EXPECT_LT(volumeDrift(dir), 0.008);
+  std::cout << "dam break, a / dx = 25, to T = 5: volume drift " << test::volumeDrift(dir) << "\n";
+  EXPECT_LT(test::volumeDrift(dir), 0.008);
 }
 
 // Negative control: without the density relaxation the divergence-free projection lets the volume drift by more
 // than 1 % (measured 1.28 %), which the test above would catch.
 TEST(Regression, DamBreakCoarseWithoutDensityRelaxationDrifts) {
   const auto dir = coarseDamBreak("damBreak2DNoRelaxation", "\ndensityRelaxation: 0.1 ", "\n# ");
-  std::cout << "dam break without densityRelaxation, a / dx = 25, to T = 5: volume drift " << volumeDrift(dir) << "\n";
-  EXPECT_GT(volumeDrift(dir), 0.01);
+  std::cout << "dam break without densityRelaxation, a / dx = 25, to T = 5: volume drift " << test::volumeDrift(dir) << "\n";
+  EXPECT_GT(test::volumeDrift(dir), 0.01);
 }
 
 // freeSurface.pressure is the surface's pressure: with p_s = 0.5 rho g H the tank's pressure is p_s + rho g (H - y).

@@ -1,6 +1,10 @@
 // readStepLog(file): postProcessing/log.csv of an isph run (one row per step) read back as numbers, for tests
-// that assert on the course of a run (largest speed, final kinetic energy, every value finite).
+// that assert on the course of a run (largest speed, final kinetic energy, every value finite); volumeDrift(case)
+// for a free-surface run's fluid volume.
 #pragma once
+#include "CsvTable.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -50,6 +54,15 @@ inline bool allFinite(const std::vector<StepRow>& rows) {
   for (const auto& r : rows)
     if (!r.finite()) return false;
   return true;
+}
+
+// The fluid_volume column of a case's log.csv (free-surface runs): its largest relative change from the first step
+// (infinity without the column's values).
+inline double volumeDrift(const std::filesystem::path& caseDir) {
+  const auto v = readCsvTable(caseDir / "postProcessing" / "log.csv").column("fluid_volume");
+  double drift = 0;
+  for (double x : v) drift = std::max(drift, std::abs(x / v.front() - 1));
+  return v.empty() ? INFINITY : drift;
 }
 
 } // namespace sph::test

@@ -1,12 +1,11 @@
 // Hard case (label stability-long): Martin & Moyce's dam break as shipped (cases/damBreak2D, a / dx = 50) to
 // T = t sqrt(2 g / a) = 20, through the impact on the far wall, the run-up, the overturning wave's plunge and the
 // splashes: it must finish (exit 0, no guard stop) with every step finite, every speed below 10 sqrt(2 g 2a)
-// = 15 m/s (measured on 2 threads: 5.4 m/s, in the splash of the impact) and the fluid volume within 0.5 % of its start at every step (measured
-// 0.46 % on 2 threads). The negative control: without surfaceCollision two surface particles of a thin sheet meet
+// = 15 m/s (measured on 2 threads: 5.4 m/s, in the splash of the impact) and the fluid volume within 0.5 % of its
+// start at every step (measured 0.46 % on 2 threads). The negative control: without surfaceCollision two surface particles of a thin sheet meet
 // and the health guard stops the run (measured on 2 threads: T = 16.25, 162 m/s). About 8 minutes on one core for
 // both.
 #include "../HardCaseRun.hpp"
-#include "../../support/CsvTable.hpp"
 
 using namespace sph::test;
 
@@ -30,11 +29,7 @@ TEST(StabilityLong, DamBreakToT20FinishesWithBoundedSpeeds) {
   expectBoundedAndFinite(r, 10 * kFreeFallSpeed);
   ASSERT_FALSE(r.steps.empty());
   EXPECT_GT(r.steps.back().time * kT, 19.99);
-  const CsvTable log = readCsvTable(r.dir / "postProcessing/log.csv");
-  const auto v = log.column("fluid_volume");
-  ASSERT_FALSE(v.empty());
-  double drift = 0;
-  for (double x : v) drift = std::max(drift, std::abs(x / v.front() - 1));
+  const double drift = volumeDrift(r.dir);
   std::cout << "dam break to T = 20: largest volume drift " << drift << "\n";
   EXPECT_LT(drift, 0.005);
 }

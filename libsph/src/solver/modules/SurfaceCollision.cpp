@@ -54,17 +54,17 @@ public:
     const auto& V = st.cloud.volume;
     auto& u = st.cloud.vector("velocity");
     const double d2 = (distance_ * st.settings.dx) * (distance_ * st.settings.dx);
-    const auto exposed = [&](Index k) { return fs.dirichlet(k); }; // Surface or Isolated
     const Index n = st.n;
     Eigen::Matrix<double, D, Eigen::Dynamic> du = Eigen::Matrix<double, D, Eigen::Dynamic>::Zero(D, n);
     Index particles = 0;
 #pragma omp parallel for schedule(static) reduction(+ : particles)
     for (Index i = 0; i < n; ++i) {
-      if (!rows[size_t(i)]) continue;
+      // an Interior particle has no Surface or Isolated neighbour (else it would be Near): no pair of it collides
+      if (!rows[size_t(i)] || !fs.nearSurface(i)) continue;
       bool hit = false;
       for (Index q = nl.begin(i); q < nl.end(i); ++q) {
         const Index j = nl.neighbour[size_t(q)];
-        if (!fluid[size_t(j)] || !(exposed(i) || exposed(j))) continue;
+        if (!fluid[size_t(j)] || !(fs.dirichlet(i) || fs.dirichlet(j))) continue; // one of them Surface or Isolated
         const Vec<D> r = nl.rij.col(q);
         const double r2 = r.squaredNorm();
         if (!(r2 < d2) || r2 == 0) continue;
