@@ -8,6 +8,8 @@
 #
 # Walls are 3 dx thick at every N. Runs go to ${STUDY_DIR:-build/studies}/cavity_<variant>_N<N> on ${THREADS:-2}
 # threads (ENDTIME overrides t = 50); a finished run is reused. scripts/cavity_self_convergence.py compares runs.
+# SOLVER="key: value; key: value" replaces (or adds) keys of the case's system/solver.yaml, a dotted key one
+# inside its block, e.g. SOLVER="timeScheme: midpoint; projectionTheta: 0.5" or SOLVER="shifting.A: 4"; NAME names such a study's runs (cavity_<variant>_<NAME>_N<N>).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 if (($# < 2)); then sed -n 2,11p "$0" >&2; exit 2; fi
@@ -22,7 +24,7 @@ case $variant in
 esac
 study=${STUDY_DIR:-build/studies}
 for n in "$@"; do
-  run="$study/cavity_${variant}_N$n"
+  run="$study/cavity_${variant}${NAME:+_$NAME}_N$n"
   if [[ ! -f $run/postProcessing/deviation.md ]]; then
     read -r dx lo hi < <(python3 -c "d = 100 / $n; print(d, -3 * d, 100 + 3 * d)")
     if $overCorners; then lidLo=$lo lidHi=$hi; else lidLo=0 lidHi=100; fi
@@ -49,6 +51,33 @@ lines:
      reference: {file: constant/botella1998_re1000_v.csv, axis: 0, coordinateScale: 100, valueScale: 100}}
 S
     sed -i 's/^writeInterval:.*/writeInterval: 5/' "$run/system/controlDict.yaml"
+    python3 - "$run/system/solver.yaml" "${SOLVER:-}" <<'PY'
+import re, sys
+path, settings = sys.argv[1], [kv.strip() for kv in sys.argv[2].split(";") if kv.strip()]
+lines = open(path).read().split("\n")
+for kv in settings:
+    key, value = (x.strip() for x in kv.split(":", 1))
+    parent, _, child = key.rpartition(".")
+    top = parent or key
+    start = next((i for i, l in enumerate(lines) if re.match(re.escape(top) + r"\s*:", l)), None)
+    if start is None:
+        lines.insert(len(lines) - (lines[-1] == ""), f"{top}:\n  {child}: {value}" if parent else f"{key}: {value}")
+        continue
+    end = start + 1
+    while end < len(lines) and lines[end].startswith(" "):
+        end += 1
+    if not parent:
+        lines[start:end] = [f"{key}: {value}"]
+    elif "{" in lines[start]:
+        sys.exit(f"{path}: {top} is a flow mapping; give {top}: {{...}} whole")
+    else:
+        at = next((i for i in range(start + 1, end) if re.match(r"\s+" + re.escape(child) + r"\s*:", lines[i])), None)
+        if at is None:
+            lines.insert(end, f"  {child}: {value}")
+        else:
+            lines[at] = f"  {child}: {value}"
+open(path, "w").write("\n".join(lines))
+PY
     if [[ -n ${ENDTIME:-} ]]; then sed -i "s/^endTime:.*/endTime: $ENDTIME/" "$run/system/controlDict.yaml"; fi
     build/bin/sphRun -case "$run" -threads "${THREADS:-2}" --no-progress > "$run/log.txt" 2>&1 ||
       { echo "$run: failed: $(tail -1 "$run/log.txt")"; continue; }

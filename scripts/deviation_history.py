@@ -25,8 +25,8 @@ def sample_lines(case):
     path = os.path.join(case, "system", "sample.yaml")
     text = open(path).read()
     lines = []
-    for block in re.split(r"\n\s*-\s+name:", "\n" + text)[1:]:
-        name = block.split("\n", 1)[0].strip()
+    for block in re.split(r"\n\s*-\s+\{?\s*name:", "\n" + text)[1:]:  # block or flow style
+        name = re.split(r"[,}\n]", block, maxsplit=1)[0].strip()
         ref = re.search(r"reference:\s*\{([^}]*)\}", block)
         if not ref:
             continue

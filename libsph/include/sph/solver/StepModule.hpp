@@ -102,6 +102,7 @@ template <int D> struct StepState {
   Stencil ppeLaplacian, ownViscousLaplacian, gradient;
   const Stencil* viscousLaplacian = nullptr;
   Eigen::Matrix<double, D, Eigen::Dynamic> concentrationGradient; // shifting, from the pair geometry
+  Stencil shiftingHessian; // shifting's quadratic correction (shifting.correction: quadratic), at the same geometry
   PointInterpolation<D> ties;                                      // walls: fluid values at the mirror points
   // Gives the wall particles their boundary-condition values of a velocity field (a no-op without walls).
   std::function<void(typename ParticleCloud<D>::VectorField&)> extendToWalls = [](auto&) {};

@@ -2,11 +2,17 @@
 //  "shiftingGradient" at 250: the concentration gradient while the neighbour list still holds the pair geometry,
 //      grad C_i = sum_j V_j [1 + R (w_ij / W(dx))^n] grad w_ij   (fluid rows);
 //  "shifting" at 600: the shift dr_i = -A h |u_i| dt grad C_i, limited to maxShift dx, and the Taylor correction of
-//      the moved particle's values, u_i += dr_i . grad u_i, p_i += dr_i . grad p_i. At a free surface the shift of
+//      the moved particle's values, u_i += dr_i . grad u_i, p_i += dr_i . grad p_i (correction: linear), or with the
+//      second-order term as well, u_i += dr_i . grad u_i + 1/2 dr_i . H(u)_i dr_i (correction: quadratic; H from
+//      FULL_INVERSE2_HESSIAN, every second derivative of the Taylor system, so the moved value is exact for
+//      quadratic fields and the O(|dr|^2) remainder of the linear form is gone). At a free surface the shift of
 //      the surface and the layer below has its normal component removed, dr -= (dr . n) n (Lind et al. 2012), so
 //      the surface stays sharp and shifting does not push particles out of it; isolated particles are not shifted.
 #include "sph/solver/StepModule.hpp"
 
+#include "sph/core/Names.hpp"
+
+#include <array>
 #include <cmath>
 
 namespace sph {
@@ -17,17 +23,31 @@ SPH_PARAMETERS(kSolverSection,
                    .number("A", 2.0, "diffusion coefficient D = A h |u| dt", ParameterRange().greaterThan(0))
                    .number("R", 0.2, "tensile-instability term R (w/W(dx))^n", ParameterRange().atLeast(0))
                    .number("n", 4.0, "exponent of the tensile-instability term", ParameterRange().greaterThan(0))
-                   .number("maxShift", 0.1, "largest shift per step, in units of dx", ParameterRange().greaterThan(0)));
+                   .number("maxShift", 0.1, "largest shift per step, in units of dx", ParameterRange().greaterThan(0))
+                   .choice("correction", "linear", {"linear", "quadratic"},
+                           "Taylor correction of the shifted particle's velocity and pressure: linear, dr . grad, or "
+                           "quadratic, dr . grad + 1/2 dr . H dr with the Hessian of FULL_INVERSE2_HESSIAN (exact for "
+                           "quadratic fields; one more stencil per step)"));
+
+// The quadratic correction's Hessian model: every second derivative of FULL_INVERSE2's Taylor system.
+constexpr const char* kHessianModel = "FULL_INVERSE2_HESSIAN";
 
 template <int D> class ShiftingConcentration : public StepModule<D> {
 public:
-  ShiftingConcentration(double R, double n) : R_(R), n_(n) {}
+  ShiftingConcentration(double R, double n, std::unique_ptr<Operator<D>> hessian) : R_(R), n_(n), hessian_(std::move(hessian)) {}
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
     const ParameterValues& p = scene.settings.parameters;
-    return p.flag("shifting.enabled") ? std::make_unique<ShiftingConcentration>(p.number("shifting.R"), p.number("shifting.n"))
-                                      : nullptr;
+    if (!p.flag("shifting.enabled")) return nullptr;
+    std::unique_ptr<Operator<D>> hessian;
+    if (p.choice("shifting.correction") == "quadratic") {
+      SPH_CHECK(scene.registry, "shifting: no plugin registry in the step scene");
+      hessian = scene.registry->template make<D>(kHessianModel, OperatorKind::Hessian, {});
+    }
+    return std::make_unique<ShiftingConcentration>(p.number("shifting.R"), p.number("shifting.n"), std::move(hessian));
   }
-  std::string describe() const override { return "shifting(concentration gradient)"; }
+  std::string describe() const override {
+    return hessian_ ? "shifting(concentration gradient, " + std::string(kHessianModel) + ")" : "shifting(concentration gradient)";
+  }
   void run(StepState<D>& st) override {
     const auto& s = st.settings;
     const auto& nl = st.neighbours;
@@ -46,21 +66,26 @@ public:
       }
       g.col(i) = gC;
     }
+    if (hessian_) st.shiftingHessian = hessian_->build(st.cloud, nl); // the quadratic correction's, at the same geometry
   }
 
 private:
   double R_, n_;
+  std::unique_ptr<Operator<D>> hessian_;
 };
 
 template <int D> class ShiftingMove : public StepModule<D> {
 public:
-  ShiftingMove(double A, double maxShift) : A_(A), maxShift_(maxShift) {}
+  ShiftingMove(double A, double maxShift, bool quadratic) : A_(A), maxShift_(maxShift), quadratic_(quadratic) {}
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
     const ParameterValues& p = scene.settings.parameters;
-    return p.flag("shifting.enabled") ? std::make_unique<ShiftingMove>(p.number("shifting.A"), p.number("shifting.maxShift"))
+    return p.flag("shifting.enabled") ? std::make_unique<ShiftingMove>(p.number("shifting.A"), p.number("shifting.maxShift"),
+                                                                      p.choice("shifting.correction") == "quadratic")
                                       : nullptr;
   }
-  std::string describe() const override { return "shifting(Fickian, A=" + std::to_string(A_) + ")"; }
+  std::string describe() const override {
+    return "shifting(Fickian, A=" + formatNumber(A_) + (quadratic_ ? ", quadratic correction" : "") + ")";
+  }
   void run(StepState<D>& st) override {
     const auto& s = st.settings;
     auto& X = st.cloud;
@@ -85,19 +110,43 @@ public:
       if (len > lim) dr *= lim / len;
       shift.row(i) = dr.transpose();
     }
+    // Second derivatives (quadratic correction): hu[a][m] = H_m of u_a, hp[m] of p, m over dxx, dyy, (dzz,) dxy, ...
+    constexpr int kH = D * (D + 1) / 2;
+    std::vector<std::array<Eigen::VectorXd, kH>> hu;
+    std::array<Eigen::VectorXd, kH> hp;
+    if (quadratic_) {
+      const Stencil& H = st.shiftingHessian;
+      hu.resize(D);
+      for (int m = 0; m < kH; ++m) {
+        for (int a = 0; a < D; ++a) hu[size_t(a)][size_t(m)] = H.apply(m, u.col(a));
+        hp[size_t(m)] = H.apply(m, p);
+      }
+    }
+    // 1/2 dr . H dr from the components dxx, dyy, (dzz,) dxy, (dyz, dzx) of a Hessian at row i.
+    const auto quadratic = [](const Vec<D>& dr, const std::array<Eigen::VectorXd, kH>& h, Index i) {
+      double q = 0;
+      for (int d = 0; d < D; ++d) q += 0.5 * dr[d] * dr[d] * h[size_t(d)][i];
+      if constexpr (D == 2) q += dr[0] * dr[1] * h[2][i];
+      else q += dr[0] * dr[1] * h[3][i] + dr[1] * dr[2] * h[4][i] + dr[2] * dr[0] * h[5][i];
+      return q;
+    };
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       if (!fluid[size_t(i)]) continue;
       const Vec<D> dr = shift.row(i).transpose();
-      for (int a = 0; a < D; ++a)
+      for (int a = 0; a < D; ++a) {
         for (int c = 0; c < D; ++c) u(i, a) += dr[c] * gu[size_t(a * D + c)][i];
+        if (quadratic_) u(i, a) += quadratic(dr, hu[size_t(a)], i);
+      }
       for (int c = 0; c < D; ++c) p[i] += dr[c] * st.pressureGradient[size_t(c)][i];
+      if (quadratic_) p[i] += quadratic(dr, hp, i);
       X.position.row(i) += dr.transpose();
     }
   }
 
 private:
   double A_, maxShift_;
+  bool quadratic_;
 };
 
 SPH_STEP_MODULE(ShiftingConcentration, "shiftingGradient", 250,
