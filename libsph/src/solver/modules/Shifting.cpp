@@ -24,6 +24,10 @@ SPH_PARAMETERS(kSolverSection,
                    .number("R", 0.2, "tensile-instability term R (w/W(dx))^n", ParameterRange().atLeast(0))
                    .number("n", 4.0, "exponent of the tensile-instability term", ParameterRange().greaterThan(0))
                    .number("maxShift", 0.1, "largest shift per step, in units of dx", ParameterRange().greaterThan(0))
+                   .choice("speed", "particle", {"particle", "reference"},
+                           "the speed in D = A h |u| dt: the particle's own (Skillen et al. 2013) or referenceVelocity "
+                           "(U_ref, as in the delta+-SPH shift of Sun et al. 2017), which also shifts slow particles, "
+                           "e.g. those at a corner's stagnation point")
                    .choice("correction", "linear", {"linear", "quadratic"},
                            "Taylor correction of the shifted particle's velocity and pressure: linear, dr . grad, or "
                            "quadratic, dr . grad + 1/2 dr . H dr with the Hessian of FULL_INVERSE2_HESSIAN (exact for "
@@ -76,15 +80,24 @@ private:
 
 template <int D> class ShiftingMove : public StepModule<D> {
 public:
-  ShiftingMove(double A, double maxShift, bool quadratic) : A_(A), maxShift_(maxShift), quadratic_(quadratic) {}
+  ShiftingMove(double A, double maxShift, bool quadratic, double referenceSpeed)
+      : A_(A), maxShift_(maxShift), quadratic_(quadratic), referenceSpeed_(referenceSpeed) {}
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
     const ParameterValues& p = scene.settings.parameters;
-    return p.flag("shifting.enabled") ? std::make_unique<ShiftingMove>(p.number("shifting.A"), p.number("shifting.maxShift"),
-                                                                      p.choice("shifting.correction") == "quadratic")
-                                      : nullptr;
+    if (!p.flag("shifting.enabled")) return nullptr;
+    double referenceSpeed = 0; // 0: the particle's own speed
+    if (p.choice("shifting.speed") == "reference") {
+      if (!(scene.referenceVelocity > 0))
+        throw UserError(p.location("shifting.speed"), "shifting.speed: reference needs a reference velocity",
+                        "set referenceVelocity in system/solver.yaml, or give the scene a moving wall");
+      referenceSpeed = scene.referenceVelocity;
+    }
+    return std::make_unique<ShiftingMove>(p.number("shifting.A"), p.number("shifting.maxShift"),
+                                          p.choice("shifting.correction") == "quadratic", referenceSpeed);
   }
   std::string describe() const override {
-    return "shifting(Fickian, A=" + formatNumber(A_) + (quadratic_ ? ", quadratic correction" : "") + ")";
+    return "shifting(Fickian, A=" + formatNumber(A_) + (referenceSpeed_ > 0 ? ", U_ref " + formatNumber(referenceSpeed_) : "") +
+           (quadratic_ ? ", quadratic correction" : "") + ")";
   }
   void run(StepState<D>& st) override {
     const auto& s = st.settings;
@@ -101,7 +114,8 @@ public:
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       if (!fluid[size_t(i)]) continue;
-      Vec<D> dr = -A_ * st.h * u.row(i).norm() * st.dt * st.concentrationGradient.col(i);
+      const double speed = referenceSpeed_ > 0 ? referenceSpeed_ : u.row(i).norm();
+      Vec<D> dr = -A_ * st.h * speed * st.dt * st.concentrationGradient.col(i);
       if (st.surface.nearSurface(i)) { // along the free surface only (Lind et al. 2012); spray not at all
         const Vec<D> nrm = st.surface.normal.col(i);
         dr = st.surface.layer[size_t(i)] == SurfaceLayer::Isolated ? Vec<D>::Zero() : Vec<D>(dr - dr.dot(nrm) * nrm);
@@ -147,6 +161,7 @@ public:
 private:
   double A_, maxShift_;
   bool quadratic_;
+  double referenceSpeed_;
 };
 
 SPH_STEP_MODULE(ShiftingConcentration, "shiftingGradient", 250,

@@ -1,7 +1,10 @@
-// The Taylor correction of particle shifting (sph/solver/modules/Shifting.cpp): a particle shifted by dr takes the
-// value of the field at its new position. On a disordered cloud, with a quadratic velocity and pressure and a
-// given concentration gradient (so the shift is known), the quadratic correction gives the field at x + dr exactly
-// (to round-off); the linear correction (the negative control) misses 1/2 dr . H dr, which the test also checks.
+// The shift of particle shifting (sph/solver/modules/Shifting.cpp) on a disordered cloud with a quadratic velocity
+// and pressure and a given concentration gradient, so that the shift is known:
+//  - the Taylor correction: a particle shifted by dr takes the value of the field at its new position. The
+//    quadratic correction gives it exactly (to round-off); the linear one (the negative control) misses
+//    1/2 dr . H dr, which the test also checks;
+//  - the speed in D = A h |u| dt: with speed: reference a particle at rest is shifted by A h U_ref dt |grad C|, with
+//    the particle's own speed (the negative control) it stays; a scene without a reference velocity refuses it.
 #include "sph/solver/StepModule.hpp"
 
 #include "../support/StaticRegistry.hpp"
@@ -31,7 +34,8 @@ struct Shifted {
 
 // A 24 x 24 jittered lattice (dx = 1, h = 1.3) in a periodic box; only particles 5 dx or more from its faces are
 // checked, so that no stencil wraps around the quadratic's period break.
-Shifted shiftOnce(const std::string& correction) {
+Shifted shiftOnce(const std::string& correction, const std::string& speed = "particle", double referenceVelocity = 0,
+                  bool atRest = false) {
   const int side = 24;
   ParticleCloud<2> cloud(side * side);
   std::mt19937_64 rng(7);
@@ -42,8 +46,8 @@ Shifted shiftOnce(const std::string& correction) {
   auto& u = cloud.vector("velocity");
   auto& p = cloud.scalar("pressure");
   for (Index k = 0; k < cloud.size(); ++k) {
-    u(k, 0) = quadratic(0, cloud.x(k));
-    u(k, 1) = quadratic(1, cloud.x(k));
+    u(k, 0) = atRest ? 0.0 : quadratic(0, cloud.x(k));
+    u(k, 1) = atRest ? 0.0 : quadratic(1, cloud.x(k));
     p[k] = quadratic(2, cloud.x(k));
   }
   const Eigen::MatrixX2d start = cloud.position;
@@ -54,8 +58,10 @@ Shifted shiftOnce(const std::string& correction) {
   s.domain.periodic = {true, true};
   s.parameters.set("shifting.correction", correction);
   s.parameters.set("shifting.maxShift", 0.3);
+  s.parameters.set("shifting.speed", speed);
   StepScene<2> scene{s, false, {}, "ilu0", false};
   scene.registry = &staticRegistry();
+  scene.referenceVelocity = referenceVelocity;
   std::unique_ptr<StepModule<2>> concentration, module;
   for (const auto& e : stepModules<2>()) {
     if (e.name == "shiftingGradient") concentration = e.make(scene);
@@ -71,7 +77,7 @@ Shifted shiftOnce(const std::string& correction) {
   StepState<2> st{s, solver, boundaries, cloud, info};
   st.n = cloud.size();
   st.h = 1.3;
-  st.dt = 0.5;
+  st.dt = atRest ? 0.01 : 0.5;
   st.neighbours = buildNeighbourList<2>(cloud, s.domain, {s.kernel, st.h, s.backend, nullptr, 0});
   st.gradient = staticRegistry().make<2>("QUADRATIC_GRADIENT", OperatorKind::Gradient, {})->build(cloud, st.neighbours);
   for (int c = 0; c < 2; ++c) st.pressureGradient[size_t(c)] = st.gradient.apply(c, p);
@@ -101,15 +107,25 @@ Shifted shiftOnce(const std::string& correction) {
 }
 } // namespace
 
-TEST(ShiftingCorrection, QuadraticCorrectionGivesAQuadraticFieldAtTheShiftedPosition) {
+TEST(ShiftingMove, QuadraticCorrectionGivesAQuadraticFieldAtTheShiftedPosition) {
   const Shifted q = shiftOnce("quadratic");
   EXPECT_GT(q.largestShift, 0.1); // the particles did move, by up to maxShift dx
   EXPECT_LT(q.worstQuadratic, 1e-10);
 }
 
-TEST(ShiftingCorrection, LinearCorrectionMissesTheSecondOrderTerm) {
+TEST(ShiftingMove, LinearCorrectionMissesTheSecondOrderTerm) {
   const Shifted l = shiftOnce("linear");
   EXPECT_GT(l.worstLinear, 1e-3);
   EXPECT_GT(l.worstQuadratic, 0.5 * l.worstLinear); // its error is that term
   EXPECT_LT(l.worstQuadratic, 1.0001 * l.worstLinear + 1e-10);
+}
+
+TEST(ShiftingMove, ReferenceSpeedShiftsParticlesAtRest) {
+  // |dr| = A h U_ref dt |grad C| = 2 * 1.3 * 10 * 0.01 * 0.3 = 0.078 at most (|grad C| <= 0.3 sqrt(2))
+  const Shifted reference = shiftOnce("linear", "reference", 10.0, true);
+  EXPECT_GT(reference.largestShift, 0.05);
+  EXPECT_LT(reference.largestShift, 2 * 1.3 * 10 * 0.01 * 0.3 * std::sqrt(2.0) + 1e-12);
+  const Shifted own = shiftOnce("linear", "particle", 10.0, true); // at rest, D = 0
+  EXPECT_EQ(own.largestShift, 0.0);
+  EXPECT_THROW(shiftOnce("linear", "reference", 0.0, true), UserError); // no reference velocity
 }
