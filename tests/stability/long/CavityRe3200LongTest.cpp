@@ -1,0 +1,37 @@
+// Hard case 8 (label stability-long): cases/lidDrivenCavityRe3200 (100 x 100, Re = 3200) as shipped, to t = 100 L/U
+// (83,300 steps, about 40 minutes on one core). It must finish bounded and finite (max speed below 2 U, no health-
+// guard stop) and match Ghia et al. (1982) at Re = 3200 within RMS 0.025 U on both centrelines (measured when
+// written: u 0.0205, v 0.0242 at t = 100, still falling by about 0.001 U per 5 L/U).
+// Negative control: the Re = 1000 case's shifting and time step (the particle's own speed in the shift's
+// coefficient, cfl 0.2) are stopped by the health guard at the upstream lid corner (t = 7.4).
+#include "../HardCaseRun.hpp"
+
+#include "../../support/CentrelineDeviation.hpp"
+
+using namespace sph::test;
+
+namespace {
+constexpr double kLidSpeed = 100;
+}
+
+TEST(StabilityLong, CavityRe3200ToT100IsBoundedAndNearGhia) {
+  const HardCaseRun r = runHardCase("lidDrivenCavityRe3200", "re3200ToT100", {});
+  expectBoundedAndFinite(r, 2 * kLidSpeed);
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_NEAR(r.steps.back().time, 100, 0.01);
+  const auto u = readDeviation(r.dir / "postProcessing/u_vertical_centreline_vs_reference.csv");
+  const auto v = readDeviation(r.dir / "postProcessing/v_horizontal_centreline_vs_reference.csv");
+  std::cout << "Re 3200 to t = 100 vs Ghia: u RMS " << u.rms << " max " << u.max << "; v RMS " << v.rms << " max " << v.max << "\n";
+  EXPECT_LT(u.rms, 0.025); // deviation_over_scale: already divided by U
+  EXPECT_LT(v.rms, 0.025);
+}
+
+TEST(StabilityLong, CavityRe3200WithTheRe1000ShiftingStopsAtTheUpstreamCorner) {
+  const HardCaseRun r = runHardCase("lidDrivenCavityRe3200", "re3200ParticleSpeed", {{"system/controlDict.yaml", {{"cfl", "cfl: 0.2"}}}},
+                                    [](const fs::path& dir) {
+                                      ASSERT_TRUE(replaceOnce(dir / "system/solver.yaml", "  speed: reference", "  speed: particle"));
+                                    });
+  expectGuardStop(r, "");
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_LT(r.steps.back().time, 20);
+}
