@@ -1,7 +1,7 @@
 // The shift of particle shifting (sph/solver/modules/Shifting.cpp) on a disordered cloud with a quadratic velocity
 // and pressure and a given concentration gradient, so that the shift is known:
 //  - the Taylor correction: a particle shifted by dr takes the value of the field at its new position. The
-//    quadratic correction gives it exactly (to round-off); the linear one (the negative control) misses
+//    quadratic correction gives it exactly (to round-off, in 2D and 3D); the linear one (the negative control) misses
 //    1/2 dr . H dr, which the test also checks;
 //  - the speed in D = A h |u| dt: with speed: reference a particle at rest is shifted by A h U_ref dt |grad C|, with
 //    the particle's own speed (the negative control) it stays; a scene without a reference velocity refuses it.
@@ -16,13 +16,15 @@
 using namespace sph;
 
 namespace {
-// u = (q0(x), q1(x)), p = q2(x): quadratics with every second derivative non-zero.
-double quadratic(int which, const Vec<2>& x) {
-  const double a = x[0], b = x[1];
-  switch (which) {
-  case 0: return 0.3 + 0.2 * a - 0.1 * b + 0.05 * a * a + 0.03 * a * b - 0.04 * b * b;
-  case 1: return -0.1 + 0.1 * a + 0.3 * b - 0.02 * a * a + 0.06 * a * b + 0.01 * b * b;
-  default: return 1.0 - 0.2 * a + 0.1 * b + 0.04 * a * a - 0.05 * a * b + 0.03 * b * b;
+// Velocity component `which` < D, or the pressure (which = D): quadratics with every second derivative non-zero
+// (in 3D also the z terms).
+template <int D> double quadratic(int which, const Vec<D>& x) {
+  const double a = x[0], b = x[1], c = D == 3 ? x[D - 1] : 0.0;
+  const double z = D == 3 ? 0.02 * c * c - 0.03 * a * c + 0.04 * b * c + 0.1 * c : 0.0;
+  switch (which == D ? 2 : which) {
+  case 0: return 0.3 + 0.2 * a - 0.1 * b + 0.05 * a * a + 0.03 * a * b - 0.04 * b * b + z;
+  case 1: return -0.1 + 0.1 * a + 0.3 * b - 0.02 * a * a + 0.06 * a * b + 0.01 * b * b - z;
+  default: return 1.0 - 0.2 * a + 0.1 * b + 0.04 * a * a - 0.05 * a * b + 0.03 * b * b + 2 * z;
   }
 }
 
@@ -32,75 +34,82 @@ struct Shifted {
   double largestShift = 0;
 };
 
-// A 24 x 24 jittered lattice (dx = 1, h = 1.3) in a periodic box; only particles 5 dx or more from its faces are
-// checked, so that no stencil wraps around the quadratic's period break.
+// A jittered lattice (24 x 24, or 12^3; dx = 1, h = 1.3) in a periodic box; only particles 3 dx or more from its
+// faces (beyond the support 2.6 dx) are checked, so that no stencil wraps around the quadratic's period break.
+template <int D>
 Shifted shiftOnce(const std::string& correction, const std::string& speed = "particle", double referenceVelocity = 0,
                   bool atRest = false) {
-  const int side = 24;
-  ParticleCloud<2> cloud(side * side);
+  const int side = D == 2 ? 24 : 12;
+  const Index n = D == 2 ? side * side : side * side * side;
+  ParticleCloud<D> cloud(n);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> jitter(-0.2, 0.2);
-  for (int i = 0; i < side; ++i)
-    for (int j = 0; j < side; ++j) cloud.setX(i * side + j, Vec<2>(i + 0.5 + jitter(rng), j + 0.5 + jitter(rng)));
+  for (Index k = 0; k < n; ++k) {
+    Vec<D> x;
+    for (int d = 0, rest = int(k); d < D; ++d, rest /= side) x[d] = rest % side + 0.5 + jitter(rng);
+    cloud.setX(k, x);
+  }
   cloud.volume.setOnes();
   auto& u = cloud.vector("velocity");
   auto& p = cloud.scalar("pressure");
-  for (Index k = 0; k < cloud.size(); ++k) {
-    u(k, 0) = atRest ? 0.0 : quadratic(0, cloud.x(k));
-    u(k, 1) = atRest ? 0.0 : quadratic(1, cloud.x(k));
-    p[k] = quadratic(2, cloud.x(k));
+  for (Index k = 0; k < n; ++k) {
+    for (int a = 0; a < D; ++a) u(k, a) = atRest ? 0.0 : quadratic<D>(a, cloud.x(k));
+    p[k] = quadratic<D>(D, cloud.x(k));
   }
-  const Eigen::MatrixX2d start = cloud.position;
+  const auto start = cloud.position;
 
-  IsphSettings<2> s;
-  s.domain.lo = Vec<2>::Zero();
-  s.domain.hi = Vec<2>::Constant(double(side));
-  s.domain.periodic = {true, true};
+  IsphSettings<D> s;
+  s.domain.lo = Vec<D>::Zero();
+  s.domain.hi = Vec<D>::Constant(double(side));
+  for (int d = 0; d < D; ++d) s.domain.periodic[size_t(d)] = true;
   s.parameters.set("shifting.correction", correction);
   s.parameters.set("shifting.maxShift", 0.3);
   s.parameters.set("shifting.speed", speed);
-  StepScene<2> scene{s, false, {}, "ilu0", false};
+  StepScene<D> scene{s, false, {}, "ilu0", false};
   scene.registry = &staticRegistry();
   scene.referenceVelocity = referenceVelocity;
-  std::unique_ptr<StepModule<2>> concentration, module;
-  for (const auto& e : stepModules<2>()) {
+  std::unique_ptr<StepModule<D>> concentration, module;
+  for (const auto& e : stepModules<D>()) {
     if (e.name == "shiftingGradient") concentration = e.make(scene);
     if (e.name == "shifting") module = e.make(scene);
   }
   EXPECT_TRUE(concentration && module);
   if (!concentration || !module) return {};
 
-  SolverState<2> solver;
+  SolverState<D> solver;
   solver.fluid.assign(size_t(cloud.size()), 1);
-  Boundaries<2> boundaries = Boundaries<2>::allFluid(cloud.size());
+  Boundaries<D> boundaries = Boundaries<D>::allFluid(cloud.size());
   StepInfo info;
-  StepState<2> st{s, solver, boundaries, cloud, info};
+  StepState<D> st{s, solver, boundaries, cloud, info};
   st.n = cloud.size();
   st.h = 1.3;
   st.dt = atRest ? 0.01 : 0.5;
-  st.neighbours = buildNeighbourList<2>(cloud, s.domain, {s.kernel, st.h, s.backend, nullptr, 0});
-  st.gradient = staticRegistry().make<2>("QUADRATIC_GRADIENT", OperatorKind::Gradient, {})->build(cloud, st.neighbours);
-  for (int c = 0; c < 2; ++c) st.pressureGradient[size_t(c)] = st.gradient.apply(c, p);
+  st.neighbours = buildNeighbourList<D>(cloud, s.domain, {s.kernel, st.h, s.backend, nullptr, 0});
+  st.gradient = staticRegistry().make<D>("QUADRATIC_GRADIENT", OperatorKind::Gradient, {})->build(cloud, st.neighbours);
+  for (int c = 0; c < D; ++c) st.pressureGradient[size_t(c)] = st.gradient.apply(c, p);
   concentration->run(st); // builds the quadratic correction's Hessian while the list holds the pair geometry
-  st.concentrationGradient.resize(2, cloud.size());
+  st.concentrationGradient.resize(D, cloud.size());
   for (Index k = 0; k < cloud.size(); ++k) // replaced by a known one: dr = -A h |u| dt grad C
-    st.concentrationGradient.col(k) = Vec<2>(0.3 * std::sin(0.4 * k), 0.3 * std::cos(0.7 * k));
+    for (int d = 0; d < D; ++d) st.concentrationGradient(d, k) = 0.3 * (d == 1 ? std::cos(0.7 * k) : std::sin((0.4 + 0.3 * d) * k));
   st.neighbours.releasePairGeometry(); // as the PPE phase does before the shift
   module->run(st);
 
   Shifted out;
   for (Index k = 0; k < cloud.size(); ++k) {
-    const Vec<2> x0 = start.row(k).transpose(), x = cloud.x(k), dr = x - x0;
-    if ((x0.array() < 5.0).any() || (x0.array() > side - 5.0).any()) continue;
+    const Vec<D> x0 = start.row(k).transpose(), x = cloud.x(k), dr = x - x0;
+    if ((x0.array() < 3.0).any() || (x0.array() > side - 3.0).any()) continue;
     out.largestShift = std::max(out.largestShift, dr.norm());
-    const double values[3] = {u(k, 0), u(k, 1), p[k]};
-    for (int f = 0; f < 3; ++f) {
-      out.worstQuadratic = std::max(out.worstQuadratic, std::abs(values[f] - quadratic(f, x)));
+    for (int f = 0; f <= D; ++f) { // the velocity components, then the pressure
+      const double value = f < D ? u(k, f) : p[k];
+      out.worstQuadratic = std::max(out.worstQuadratic, std::abs(value - quadratic<D>(f, x)));
       // 1/2 dr . H dr of the quadratic, from its exact value: q(x0 + dr) - q(x0) - dr . grad q(x0)
       const double e = 1e-6;
-      const Vec<2> g((quadratic(f, x0 + Vec<2>(e, 0)) - quadratic(f, x0 - Vec<2>(e, 0))) / (2 * e),
-                     (quadratic(f, x0 + Vec<2>(0, e)) - quadratic(f, x0 - Vec<2>(0, e))) / (2 * e));
-      out.worstLinear = std::max(out.worstLinear, std::abs(quadratic(f, x) - quadratic(f, x0) - dr.dot(g)));
+      Vec<D> g;
+      for (int d = 0; d < D; ++d) {
+        const Vec<D> step = e * Vec<D>::Unit(d);
+        g[d] = (quadratic<D>(f, x0 + step) - quadratic<D>(f, x0 - step)) / (2 * e);
+      }
+      out.worstLinear = std::max(out.worstLinear, std::abs(quadratic<D>(f, x) - quadratic<D>(f, x0) - dr.dot(g)));
     }
   }
   return out;
@@ -108,24 +117,27 @@ Shifted shiftOnce(const std::string& correction, const std::string& speed = "par
 } // namespace
 
 TEST(ShiftingMove, QuadraticCorrectionGivesAQuadraticFieldAtTheShiftedPosition) {
-  const Shifted q = shiftOnce("quadratic");
-  EXPECT_GT(q.largestShift, 0.1); // the particles did move, by up to maxShift dx
-  EXPECT_LT(q.worstQuadratic, 1e-10);
+  const Shifted q2 = shiftOnce<2>("quadratic"), q3 = shiftOnce<3>("quadratic");
+  EXPECT_GT(q2.largestShift, 0.1); // the particles did move, by up to maxShift dx
+  EXPECT_GT(q3.largestShift, 0.1);
+  EXPECT_LT(q2.worstQuadratic, 1e-10);
+  EXPECT_LT(q3.worstQuadratic, 1e-10);
 }
 
 TEST(ShiftingMove, LinearCorrectionMissesTheSecondOrderTerm) {
-  const Shifted l = shiftOnce("linear");
-  EXPECT_GT(l.worstLinear, 1e-3);
-  EXPECT_GT(l.worstQuadratic, 0.5 * l.worstLinear); // its error is that term
-  EXPECT_LT(l.worstQuadratic, 1.0001 * l.worstLinear + 1e-10);
+  for (const Shifted& l : {shiftOnce<2>("linear"), shiftOnce<3>("linear")}) {
+    EXPECT_GT(l.worstLinear, 1e-3);
+    EXPECT_GT(l.worstQuadratic, 0.5 * l.worstLinear); // its error is that term
+    EXPECT_LT(l.worstQuadratic, 1.0001 * l.worstLinear + 1e-10);
+  }
 }
 
 TEST(ShiftingMove, ReferenceSpeedShiftsParticlesAtRest) {
   // |dr| = A h U_ref dt |grad C| = 2 * 1.3 * 10 * 0.01 * 0.3 = 0.078 at most (|grad C| <= 0.3 sqrt(2))
-  const Shifted reference = shiftOnce("linear", "reference", 10.0, true);
+  const Shifted reference = shiftOnce<2>("linear", "reference", 10.0, true);
   EXPECT_GT(reference.largestShift, 0.05);
   EXPECT_LT(reference.largestShift, 2 * 1.3 * 10 * 0.01 * 0.3 * std::sqrt(2.0) + 1e-12);
-  const Shifted own = shiftOnce("linear", "particle", 10.0, true); // at rest, D = 0
+  const Shifted own = shiftOnce<2>("linear", "particle", 10.0, true); // at rest, D = 0
   EXPECT_EQ(own.largestShift, 0.0);
-  EXPECT_THROW(shiftOnce("linear", "reference", 0.0, true), UserError); // no reference velocity
+  EXPECT_THROW(shiftOnce<2>("linear", "reference", 0.0, true), UserError); // no reference velocity
 }

@@ -1,7 +1,8 @@
 // Step modules of Fickian particle shifting (Lind et al. 2012; Skillen et al. 2013), in scenes with shifting on:
 //  "shiftingGradient" at 250: the concentration gradient while the neighbour list still holds the pair geometry,
 //      grad C_i = sum_j V_j [1 + R (w_ij / W(dx))^n] grad w_ij   (fluid rows);
-//  "shifting" at 600: the shift dr_i = -A h |u_i| dt grad C_i, limited to maxShift dx, and the Taylor correction of
+//  "shifting" at 600: the shift dr_i = -A h |u_i| dt grad C_i (speed: particle; speed: reference takes U_ref for
+//      |u_i|, Sun et al. 2017), limited to maxShift dx, and the Taylor correction of
 //      the moved particle's values, u_i += dr_i . grad u_i, p_i += dr_i . grad p_i (correction: linear), or with the
 //      second-order term as well, u_i += dr_i . grad u_i + 1/2 dr_i . H(u)_i dr_i (correction: quadratic; H from
 //      FULL_INVERSE2_HESSIAN, every second derivative of the Taylor system, so the moved value is exact for
