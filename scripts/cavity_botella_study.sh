@@ -9,10 +9,11 @@
 # Walls are 3 dx thick at every N. Runs go to ${STUDY_DIR:-build/studies}/cavity_<variant>_N<N> on ${THREADS:-2}
 # threads (ENDTIME overrides t = 50); a finished run is reused. scripts/cavity_self_convergence.py compares runs.
 # SOLVER="key: value; key: value" replaces (or adds) keys of the case's system/solver.yaml, a dotted key one
-# inside its block, e.g. SOLVER="timeScheme: midpoint; projectionTheta: 0.5" or SOLVER="shifting.A: 4"; NAME names such a study's runs (cavity_<variant>_<NAME>_N<N>).
+# inside its block, e.g. SOLVER="timeScheme: midpoint; projectionTheta: 0.5" or SOLVER="shifting.A: 4"; NAME
+# names such a study's runs (cavity_<variant>_<NAME>_N<N>).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-if (($# < 2)); then sed -n 2,11p "$0" >&2; exit 2; fi
+if (($# < 2)); then sed -n 2,13p "$0" >&2; exit 2; fi
 variant=$1
 shift
 overCorners=true # the lid's blocks cover the wall corners above the side walls, or only the fluid's width

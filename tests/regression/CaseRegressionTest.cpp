@@ -352,7 +352,6 @@ TEST(Regression, NavierSlipPluginGivesTheSlipChannelProfile) {
   expectProfileNotControl(d, "Navier slip", "slipChannel", "noSlipChannel");
 }
 
-
 // The still tank of cases/hydrostaticTank (depth H = 1, g = 1, rho = 1; walls above the water) to t sqrt(g/H) = 20:
 // the pressure is rho g (H - y) at every fluid particle and the water stays at rest (the case's README).
 // Measured: pressure max 3.1e-5, speed max 4.0e-4 sqrt(g H), surface flat to 0.02 dx, volume drift 1e-6.

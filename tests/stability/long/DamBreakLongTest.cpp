@@ -2,9 +2,9 @@
 // T = t sqrt(2 g / a) = 20, through the impact on the far wall, the run-up, the overturning wave's plunge and the
 // splashes: it must finish (exit 0, no guard stop) with every step finite, every speed below 10 sqrt(2 g 2a)
 // = 15 m/s (measured on 2 threads: 5.4 m/s, in the splash of the impact) and the fluid volume within 0.5 % of its
-// start at every step (measured 0.46 % on 2 threads). The negative control: without surfaceCollision two surface particles of a thin sheet meet
-// and the health guard stops the run (measured on 2 threads: T = 16.25, 162 m/s). About 8 minutes on one core for
-// both.
+// start at every step (measured 0.46 % on 2 threads). The negative control: without surfaceCollision two surface
+// particles of a thin sheet meet and the health guard stops the run (measured on 2 threads: T = 16.25, 162 m/s).
+// About 8 minutes on one core for both.
 #include "../HardCaseRun.hpp"
 
 using namespace sph::test;
