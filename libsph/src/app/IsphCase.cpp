@@ -216,6 +216,9 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     if (resumed->has("pieces")) carried.pressureGuess = resumedGuess, carried.lastPressure = resumedLast;
     solver.setCarriedState(carried);
     st = DriverState::decode(resumed->block("run", source), source);
+    // a restart forced with a shorter writeInterval writes at the new interval from here on (unchanged, this is
+    // the checkpoint's own next write)
+    st.nextWrite = std::min(st.nextWrite, solver.time() + writeEvery);
   }
   const double tResume = solver.time(), wallBefore = st.wallBefore;
   auto wallSeconds = [&] { // of this run and the ones it continues
@@ -275,6 +278,7 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
   if (root && !resumed) probes.sample(t0, cloud, isFluid);
   const std::string logPath = c.path("postProcessing/log.csv");
   std::ofstream steplog; // (only the root writes it; on the other ranks it stays closed)
+  std::ofstream monitorLog; // postProcessing/projectionMonitor.csv (ppe.monitorInterval), opened at its first row
   if (root) {
     std::error_code ec;
     const auto size = fs::file_size(logPath, ec);
@@ -400,6 +404,20 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     if (limitedTies) steplog << ',' << info.limitedWallTies;
     if (collisions) steplog << ',' << info.collidingParticles;
     steplog << '\n';
+    if (const auto& pm = info.projectionMonitor; pm.measured && root) {
+      if (!monitorLog.is_open()) {
+        const bool append = resumed && fs::exists(c.path("postProcessing/projectionMonitor.csv"));
+        monitorLog.open(c.path("postProcessing/projectionMonitor.csv"), append ? std::ios::app : std::ios::trunc);
+        if (!append) monitorLog << "step,time,multiplier,mu,x,y,z\n";
+      }
+      monitorLog << info.step << ',' << info.time << ',' << pm.multiplier << ',' << pm.mu << ',' << pm.peak[0] << ','
+                 << pm.peak[1] << ',' << pm.peak[2] << '\n';
+      monitorLog.flush();
+      if (std::abs(pm.multiplier) > 1)
+        log << (tty ? "\n" : "") << "isph: step " << info.step << ": the projection amplifies a divergence mode by "
+            << pm.multiplier << " per step (an eigenvalue " << pm.mu << " of D G L^-1, outside [0, 2 projectionTheta]) at ("
+            << pm.peak[0] << ", " << pm.peak[1] << (D == 3 ? ", " + std::to_string(pm.peak[2]) : std::string()) << ")\n";
+    }
 
     HealthVerdict health; // (a decomposed run: each rank's own particles, the whole cloud's on the root when any fails)
     if constexpr (decomposed) health = solver.checkHealth(cloud, s.domain, info, limits);

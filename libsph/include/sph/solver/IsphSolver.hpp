@@ -47,6 +47,7 @@
 #include "sph/linalg/KrylovSolver.hpp"
 #include "sph/parallel/Halo.hpp"
 
+#include <array>
 #include <functional>
 #include <memory>
 
@@ -129,6 +130,11 @@ struct StepInfo {
   Index limitedWallTies = 0;          // wall mirror points whose weights met the Lebesgue limit (Walls.cpp)
   Index positiveLaplacianRows = 0;    // PPE Laplacian rows blended with a positive model's (PositiveLaplacian.cpp)
   Index collidingParticles = 0;       // particles in a surface collision (SurfaceCollision.cpp)
+  struct {
+    bool measured = false;            // this step ran the projection monitor (ppe.monitorInterval)
+    double multiplier = 0, mu = 0;    // lambda of I - M / theta of largest modulus, and mu = theta (1 - lambda)
+    std::array<double, 3> peak{};     // where its mode peaks
+  } projectionMonitor;                // (PressureProjection.cpp)
   StepTimings timings;
 };
 

@@ -8,6 +8,7 @@
 #include "sph/linalg/Bicgstab.hpp"
 #include "sph/linalg/Gmres.hpp"
 #include "sph/linalg/KrylovSolver.hpp"
+#include "sph/linalg/PowerIteration.hpp"
 #include "sph/linalg/DistributedPressureSolver.hpp"
 #include "sph/solver/StepModule.hpp"
 
@@ -282,7 +283,14 @@ SPH_PARAMETERS(kSolverSection,
                            "iteration counts at large N), amgStandard (amg without aggressive coarsening: a larger "
                            "hierarchy), twoLevel (ilu0 plus a coarse correction on aggregates of "
                            "~25 rows, solved by sparse LU), or auto (ilu0 up to 20000 particles in 2D and 200000 in "
-                           "3D, amg above)"));
+                           "3D, amg above)")
+                   .integer("monitorInterval", 0,
+                            "every this many steps, the step multiplier lambda of the projection's divergence map "
+                            "(the largest |lambda| of I - M / theta, M = D ext(-G L^-1), by power iteration; stable "
+                            "while |lambda| <= 1, i.e. every eigenvalue of M in [0, 2 theta]) goes to "
+                            "postProcessing/projectionMonitor.csv with the particle where its mode peaks (0: never; "
+                            "each costs about 30 pressure solves)",
+                            ParameterRange().atLeast(0)));
 SPH_PARAMETERS(kSolverSection,
                ParameterGroup("", "projection", 500)
                    .number("projectionTheta", 1.0,
@@ -302,6 +310,10 @@ public:
     const std::string& w = p.choice("ppe.warmStart");
     warmStart_ = w == "previous" ? WarmStart::Previous : w == "average" ? WarmStart::Average : WarmStart::Extrapolated;
     theta_ = p.number("projectionTheta");
+    monitorInterval_ = p.integer("ppe.monitorInterval");
+    if (monitorInterval_ > 0 && scene.distributedPressure)
+      throw UserError(p.location("ppe.monitorInterval"), "ppe.monitorInterval: the projection monitor runs on one rank only",
+                      "run the case without mpirun to monitor it, or set ppe.monitorInterval: 0");
     gmres_ = scene.gmres;
     text_ = scene.distributedPressure
                 ? "ppe(" + scene.distributedPressure->describe() + ", " + std::to_string(scene.ranks) + " ranks), projection"
@@ -313,9 +325,11 @@ public:
   void run(StepState<D>& st) override;
 
 private:
+  void monitor(StepState<D>& st, double theta) const;
   std::string text_;
   double tolerance_ = 0, theta_ = 1;
   int maxIterations_ = 0, restart_ = 0;
+  long monitorInterval_ = 0;
   WarmStart warmStart_ = WarmStart::Extrapolated;
   bool gmres_ = false;
 };
@@ -455,6 +469,10 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   im.lastDt = dt;
   scatter(pn, im.order, im.pressureGuess);
   st.split("ppeSolve");
+  if (monitorInterval_ > 0 && st.stepsBefore % monitorInterval_ == 0) {
+    monitor(st, theta);
+    st.split("projectionMonitor");
+  }
 
   // 6. projection and move (grad p is kept for the shifting's Taylor correction: p does not change in between)
   std::array<Eigen::VectorXd, D> gp;
@@ -482,6 +500,72 @@ template <int D> void PressureProjection<D>::run(StepState<D>& st) {
   st.exchange(u); // a decomposed run: the copies' u^n+1 (shifting's Taylor correction reads it)
   st.divergence = div;
   st.pressureGradient = std::move(gp);
+}
+
+// The projection's divergence map. With this step's operators, a divergence v of the moving velocity w* gives
+// the pressure L p = v (the PPE's fluid rows, wall rows tied homogeneously), the correction -G p at the fluid
+// particles, its extension into the walls (the boundary-condition models' linear part: ext(-G p) - ext(0)) and
+// the divergence M v = D(that). The step leaves the divergence
+//   D w^n+1 = (I - M) D w*,   D u^n+1 = (I - M / theta) D u^n + dt (I - M) D f
+// (f: the predictor's acceleration), so the projection damps the divergence only while every eigenvalue mu of M
+// lies in [0, 2 theta]. M = I for an exact projection (L = D G); an approximate one (L, G, D and the wall ties
+// built separately, as here) has mu ~ 1 for smooth modes, and a mode localised at a particle with a poor stencil
+// or an extrapolating wall tie can leave that window: its divergence then alternates in sign and grows by
+// |1 - mu / theta| per step. The multiplier of largest modulus, lambda, is found by power iteration on
+// I - M / theta. The solves use their own ilu0 preconditioner, so a monitored run takes the unmonitored run's steps.
+template <int D> void PressureProjection<D>::monitor(StepState<D>& st, double theta) const {
+  const auto& im = st.solver;
+  const Index n = st.n;
+  const auto& fluid = im.fluid;
+  const auto& grad = st.gradient;
+  auto pre = makeIluZeroPreconditioner();
+  using Field = typename ParticleCloud<D>::VectorField;
+  Field atRest = Field::Zero(n, D); // the extension's affine part: the walls' own velocities
+  st.extendToWalls(atRest);
+  auto mapM = [&](const Eigen::VectorXd& v) {
+    const PpeSystem sys = assemblePpe(st.ppeLaplacian, fluid, im.walls, st.ties, v, 1.0, [](size_t) { return 0.0; },
+                                      st.cloud.volume, SurfaceRows<D>(st.surface, grad), [](Index) { return true; },
+                                      [](double q) { return q; });
+    if (!pre) return Eigen::VectorXd(Eigen::VectorXd::Zero(n));
+    pre->compute(sys.A);
+    const ConstrainedOperator A{sys.A, sys.w, sys.rowSign, sys.constraint};
+    Eigen::VectorXd p = Eigen::VectorXd::Zero(n);
+    gmres(A, sys.b, p, *pre, 4000, 1e-10, 50);
+    Field correction = Field::Zero(n, D);
+    for (int d = 0; d < D; ++d) {
+      const Eigen::VectorXd g = grad.apply(d, p);
+      for (Index i = 0; i < n; ++i)
+        if (fluid[size_t(i)]) correction(i, d) = -g[i];
+    }
+    st.extendToWalls(correction);
+    correction -= atRest;
+    return Eigen::VectorXd(divergence(grad, correction));
+  };
+  // The PPE's fluid rows hold -Laplacian (assemblePpe), so the map's sign is taken from a smooth field, for which
+  // M ~ I.
+  const Vec<D> k = Vec<D>::Constant(3.0 / (st.h * 100.0));
+  auto fluidZeroMean = [&](Eigen::VectorXd& v) {
+    double sum = 0, count = 0;
+    for (Index i = 0; i < n; ++i)
+      if (fluid[size_t(i)]) sum += v[i], ++count;
+      else v[i] = 0;
+    for (Index i = 0; i < n; ++i)
+      if (fluid[size_t(i)]) v[i] -= sum / std::max(count, 1.0);
+  };
+  Eigen::VectorXd smooth(n);
+  for (Index i = 0; i < n; ++i) smooth[i] = std::cos(k.dot(st.cloud.x(i)));
+  fluidZeroMean(smooth);
+  const double sign = smooth.dot(mapM(smooth)) >= 0 ? 1.0 : -1.0;
+  const DominantEigen e = powerIteration(
+      n, [&](const Eigen::VectorXd& v) { return Eigen::VectorXd(v - sign * mapM(v) / theta); }, fluidZeroMean, 30);
+  auto& out = st.info.projectionMonitor;
+  out.multiplier = e.value;
+  out.mu = theta * (1 - e.value);
+  Index peak = 0;
+  if (e.vector.size() == n) e.vector.cwiseAbs().maxCoeff(&peak);
+  out.peak = {0, 0, 0};
+  for (int d = 0; d < D; ++d) out.peak[size_t(d)] = st.cloud.x(peak)[d];
+  out.measured = true;
 }
 
 SPH_STEP_MODULE(PressureProjection, "projection", 500, "the pressure Poisson equation, its solve, the projection and the move");
