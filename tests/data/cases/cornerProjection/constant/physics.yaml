@@ -1,0 +1,2 @@
+density: 1
+viscosity: 1
