@@ -4,7 +4,10 @@
 //    quadratic correction gives it exactly (to round-off, in 2D and 3D); the linear one (the negative control) misses
 //    1/2 dr . H dr, which the test also checks;
 //  - the speed in D = A h |u| dt: with speed: reference a particle at rest is shifted by A h U_ref dt |grad C|, with
-//    the particle's own speed (the negative control) it stays; a scene without a reference velocity refuses it.
+//    the particle's own speed (the negative control) it stays; a scene without a reference velocity refuses it;
+//  - limiter: bounded leaves the smooth fields' corrected values as they are, bit for bit, and keeps a velocity
+//    with a jump (a unit step across x = 12, where grad u is O(1/dx)) within [0, 1], which the unbounded
+//    correction (the negative control) overshoots.
 #include "sph/solver/StepModule.hpp"
 
 #include "../support/StaticRegistry.hpp"
@@ -29,6 +32,7 @@ template <int D> double quadratic(int which, const Vec<D>& x) {
 }
 
 struct Shifted {
+  double lowestU = 0, highestU = 0; // range of the corrected u_x over the interior particles
   double worstQuadratic = 0; // largest |value - field(x + dr)| over the interior particles
   double worstLinear = 0;    // largest |1/2 dr . H dr| of the same particles (what the linear form misses)
   double largestShift = 0;
@@ -38,7 +42,7 @@ struct Shifted {
 // faces (beyond the support 2.6 dx) are checked, so that no stencil wraps around the quadratic's period break.
 template <int D>
 Shifted shiftOnce(const std::string& correction, const std::string& speed = "particle", double referenceVelocity = 0,
-                  bool atRest = false) {
+                  bool atRest = false, const std::string& limiter = "none", bool jump = false) {
   const int side = D == 2 ? 24 : 12;
   const Index n = D == 2 ? side * side : side * side * side;
   ParticleCloud<D> cloud(n);
@@ -54,6 +58,7 @@ Shifted shiftOnce(const std::string& correction, const std::string& speed = "par
   auto& p = cloud.scalar("pressure");
   for (Index k = 0; k < n; ++k) {
     for (int a = 0; a < D; ++a) u(k, a) = atRest ? 0.0 : quadratic<D>(a, cloud.x(k));
+    if (jump) u(k, 0) = cloud.x(k)[0] < 12 ? 0.0 : 1.0;
     p[k] = quadratic<D>(D, cloud.x(k));
   }
   const auto start = cloud.position;
@@ -65,6 +70,7 @@ Shifted shiftOnce(const std::string& correction, const std::string& speed = "par
   s.parameters.set("shifting.correction", correction);
   s.parameters.set("shifting.maxShift", 0.3);
   s.parameters.set("shifting.speed", speed);
+  s.parameters.set("shifting.limiter", limiter);
   StepScene<D> scene{s, false, {}, "ilu0", false};
   scene.registry = &staticRegistry();
   scene.referenceVelocity = referenceVelocity;
@@ -95,10 +101,12 @@ Shifted shiftOnce(const std::string& correction, const std::string& speed = "par
   module->run(st);
 
   Shifted out;
+  out.lowestU = 1e300, out.highestU = -1e300;
   for (Index k = 0; k < cloud.size(); ++k) {
     const Vec<D> x0 = start.row(k).transpose(), x = cloud.x(k), dr = x - x0;
     if ((x0.array() < 3.0).any() || (x0.array() > side - 3.0).any()) continue;
     out.largestShift = std::max(out.largestShift, dr.norm());
+    out.lowestU = std::min(out.lowestU, u(k, 0)), out.highestU = std::max(out.highestU, u(k, 0));
     for (int f = 0; f <= D; ++f) { // the velocity components, then the pressure
       const double value = f < D ? u(k, f) : p[k];
       out.worstQuadratic = std::max(out.worstQuadratic, std::abs(value - quadratic<D>(f, x)));
@@ -140,4 +148,20 @@ TEST(ShiftingMove, ReferenceSpeedShiftsParticlesAtRest) {
   const Shifted own = shiftOnce<2>("linear", "particle", 10.0, true); // at rest, D = 0
   EXPECT_EQ(own.largestShift, 0.0);
   EXPECT_THROW(shiftOnce<2>("linear", "reference", 0.0, true), UserError); // no reference velocity
+}
+
+TEST(ShiftingMove, BoundedLimiterLeavesSmoothFieldsAndBoundsAJump) {
+  const Shifted free2 = shiftOnce<2>("linear"), bounded2 = shiftOnce<2>("linear", "particle", 0, false, "bounded");
+  EXPECT_EQ(free2.worstQuadratic, bounded2.worstQuadratic); // the bound does not act where u is smooth
+  EXPECT_EQ(free2.highestU, bounded2.highestU);
+  const Shifted free3 = shiftOnce<3>("quadratic"), bounded3 = shiftOnce<3>("quadratic", "particle", 0, false, "bounded");
+  EXPECT_EQ(free3.worstQuadratic, bounded3.worstQuadratic);
+  // a unit step in u_x: the unbounded correction overshoots on both sides, the bounded one stays in [0, 1]
+  const Shifted jump = shiftOnce<2>("linear", "particle", 0, false, "none", true);
+  EXPECT_GT(jump.highestU, 1.05);
+  EXPECT_LT(jump.lowestU, -0.05);
+  const Shifted limited = shiftOnce<2>("linear", "particle", 0, false, "bounded", true);
+  EXPECT_LE(limited.highestU, 1.0);
+  EXPECT_GE(limited.lowestU, 0.0);
+  EXPECT_GT(limited.largestShift, 0.1); // the particles did move
 }

@@ -9,10 +9,17 @@
 //      quadratic fields and the O(|dr|^2) remainder of the linear form is gone). At a free surface the shift of
 //      the surface and the layer below has its normal component removed, dr -= (dr . n) n (Lind et al. 2012), so
 //      the surface stays sharp and shifting does not push particles out of it; isolated particles are not shifted.
+//      limiter: bounded keeps each component of the corrected velocity within the range of the data around the
+//      particle, min / max over its own value, its fluid neighbours' and the surface velocities U(b) of its wall
+//      neighbours (the bound of Barth & Jespersen, AIAA 89-0366, 1989, on the reconstruction). Where the velocity is
+//      smooth the correction interpolates inside that range and the bound does not act; at a lid corner, where
+//      the extended velocity jumps from 2 U - u (the lid's wall particles) to -u (the side wall's) within one dx,
+//      dr . grad u is O(|dr| U / dx), and unbounded it drove the Re = 10 000 cavity's corner particles to 5 U.
 #include "sph/solver/StepModule.hpp"
 
 #include "sph/core/Names.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -32,7 +39,11 @@ SPH_PARAMETERS(kSolverSection,
                    .choice("correction", "linear", {"linear", "quadratic"},
                            "Taylor correction of the shifted particle's velocity and pressure: linear, dr . grad, or "
                            "quadratic, dr . grad + 1/2 dr . H dr with the Hessian of FULL_INVERSE2_HESSIAN (exact for "
-                           "quadratic fields; one more stencil per step)"));
+                           "quadratic fields; one more stencil per step)")
+                   .choice("limiter", "none", {"none", "bounded"},
+                           "bound on the corrected velocity: none, or bounded, each component within the range of the "
+                           "particle's own value, its fluid neighbours' and its wall neighbours' surface velocities "
+                           "(Barth & Jespersen 1989; for lid corners, where grad u is singular)"));
 
 // The quadratic correction's Hessian model: every second derivative of FULL_INVERSE2's Taylor system.
 constexpr const char* kHessianModel = "FULL_INVERSE2_HESSIAN";
@@ -81,8 +92,8 @@ private:
 
 template <int D> class ShiftingMove : public StepModule<D> {
 public:
-  ShiftingMove(double A, double maxShift, bool quadratic, double referenceSpeed)
-      : A_(A), maxShift_(maxShift), quadratic_(quadratic), referenceSpeed_(referenceSpeed) {}
+  ShiftingMove(double A, double maxShift, bool quadratic, double referenceSpeed, bool bounded)
+      : A_(A), maxShift_(maxShift), quadratic_(quadratic), referenceSpeed_(referenceSpeed), bounded_(bounded) {}
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
     const ParameterValues& p = scene.settings.parameters;
     if (!p.flag("shifting.enabled")) return nullptr;
@@ -94,11 +105,12 @@ public:
       referenceSpeed = scene.referenceVelocity;
     }
     return std::make_unique<ShiftingMove>(p.number("shifting.A"), p.number("shifting.maxShift"),
-                                          p.choice("shifting.correction") == "quadratic", referenceSpeed);
+                                          p.choice("shifting.correction") == "quadratic", referenceSpeed,
+                                          p.choice("shifting.limiter") == "bounded");
   }
   std::string describe() const override {
     return "shifting(Fickian, A=" + formatNumber(A_) + (referenceSpeed_ > 0 ? ", U_ref " + formatNumber(referenceSpeed_) : "") +
-           (quadratic_ ? ", quadratic correction" : "") + ")";
+           (quadratic_ ? ", quadratic correction" : "") + (bounded_ ? ", bounded" : "") + ")";
   }
   void run(StepState<D>& st) override {
     const auto& s = st.settings;
@@ -145,13 +157,31 @@ public:
       else q += dr[0] * dr[1] * h[3][i] + dr[1] * dr[2] * h[4][i] + dr[2] * dr[0] * h[5][i];
       return q;
     };
+    // limiter: bounded. The data around each particle: the velocity before the correction at fluid particles,
+    // the surface velocity U(b) of each wall model's particles.
+    typename ParticleCloud<D>::VectorField data;
+    if (bounded_) {
+      data = u;
+      for (const auto& wp : st.solver.wallPoints)
+        for (size_t k = 0; k < wp.size(); ++k) data.row(wp.particle[k]) = wp.velocity[k].transpose();
+    }
+    const Stencil& pattern = st.gradient;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       if (!fluid[size_t(i)]) continue;
       const Vec<D> dr = shift.row(i).transpose();
+      Vec<D> lo = Vec<D>::Zero(), hi = Vec<D>::Zero();
+      if (bounded_) {
+        lo = hi = data.row(i).transpose();
+        for (Index q = pattern.begin(i); q < pattern.end(i); ++q) {
+          const Vec<D> v = data.row(pattern.neighbour(q)).transpose();
+          lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+        }
+      }
       for (int a = 0; a < D; ++a) {
         for (int c = 0; c < D; ++c) u(i, a) += dr[c] * gu[size_t(a * D + c)][i];
         if (quadratic_) u(i, a) += quadratic(dr, hu[size_t(a)], i);
+        if (bounded_) u(i, a) = std::clamp(u(i, a), lo[a], hi[a]);
       }
       for (int c = 0; c < D; ++c) p[i] += dr[c] * st.pressureGradient[size_t(c)][i];
       if (quadratic_) p[i] += quadratic(dr, hp, i);
@@ -163,6 +193,7 @@ private:
   double A_, maxShift_;
   bool quadratic_;
   double referenceSpeed_;
+  bool bounded_;
 };
 
 SPH_STEP_MODULE(ShiftingConcentration, "shiftingGradient", 250,
