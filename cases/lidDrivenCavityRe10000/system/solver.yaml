@@ -12,4 +12,3 @@ shifting:
 referenceVelocity: 100          # U: the time step before the flow develops, and the shift's speed
 steadyStateTolerance: 1.0e-5   # relative kinetic-energy change over one write interval; a looser one stops while the deviation still falls
 projectionTheta: 0.6           # theta projection: less numerical damping than the classical theta = 1 (IsphSolver.hpp; docs/results/stability.md)
-wallInterpolationLimit: 5      # Lebesgue bound on the wall ties: unbounded, the corner cell's ties extrapolate (weight 7) and the projection amplifies divergence there (README)

@@ -1,13 +1,32 @@
-// Hard case 2 (label stability-long): the Re = 10 000 cavity at 100 x 100 (HighReynoldsCase.hpp) to t = 100 L/U
-// with shifting, ~38 500 steps if it stays stable (hours on one core). It must either stay bounded and finite
-// throughout (max speed below 2 U) or be stopped cleanly by the health guard; the test prints which. Measured
-// when written: stopped at step 170 (t = 0.384), see HighReynoldsTest and docs/results/stability.md.
+// Hard case 2 (label stability-long): cases/lidDrivenCavityRe10000 (100 x 100, Re = 10 000) as shipped, to
+// t = 100 L/U (83,300 steps, about an hour on one core). It must finish bounded and finite: max speed below 2 U, no
+// health-guard stop (docs/results/stability.md, section 16). The deviation from Ghia et al. (1982), whose Re = 10 000
+// solution is steady while the flow may not be, is printed, not asserted.
+// Negative control: without the limiter on the shifting's Taylor correction (the Re = 3200 case's settings) the run
+// blows up at the downstream lid corner (measured: t = 17.87) and must be stopped by the guard before t = 30.
 #include "../HardCaseRun.hpp"
 #include "../HighReynoldsCase.hpp"
 
+#include "../../support/CentrelineDeviation.hpp"
+
 using namespace sph::test;
 
-TEST(StabilityLong, Re10000Cavity100x100ToT100IsBoundedOrStoppedCleanly) {
-  const HardCaseRun r = runHardCase("lidDrivenCavityRe1000", "re10000ToT100", re10000Overrides(100), dropSampleLines);
-  expectBoundedOrGuardStop(r, 2 * kRe10000LidSpeed);
+TEST(StabilityLong, CavityRe10000ToT100IsBounded) {
+  const HardCaseRun r = runHardCase("lidDrivenCavityRe10000", "re10000ToT100", {});
+  expectBoundedAndFinite(r, 2 * kRe10000LidSpeed);
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_NEAR(r.steps.back().time, 100, 0.01);
+  const auto u = readDeviation(r.dir / "postProcessing/u_vertical_centreline_vs_reference.csv");
+  const auto v = readDeviation(r.dir / "postProcessing/v_horizontal_centreline_vs_reference.csv");
+  std::cout << "Re 10 000 to t = 100 vs Ghia: u RMS " << u.rms << " max " << u.max << "; v RMS " << v.rms << " max " << v.max << "\n";
+}
+
+TEST(StabilityLong, CavityRe10000WithTheRe3200SettingsBlowsUpAtTheLidCorner) {
+  const HardCaseRun r = runHardCase("lidDrivenCavityRe10000", "re10000Unbounded", {},
+                                    [](const fs::path& dir) {
+                                      ASSERT_TRUE(replaceOnce(dir / "system/solver.yaml", "  limiter: bounded", "  limiter: none"));
+                                    });
+  expectGuardStop(r, "");
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_LT(r.steps.back().time, 30);
 }
