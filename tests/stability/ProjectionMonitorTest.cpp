@@ -1,4 +1,4 @@
-// Hard case: the downstream lid corner of the Re = 10 000 cavity where it blew up (tests/data/cases/cornerProjection,
+// Hard case: the downstream lid corner of the Re = 10 000 cavity where it blew up (tests/data/stability/cornerProjection,
 // the fluid particles of that state near the corner). With this step's operators the projection leaves the
 // divergence D u^n+1 = (I - M / theta) D u^n + ..., M = D ext(-G L^-1) (PressureProjection.cpp), so it damps a
 // divergence mode only while the mode's eigenvalue mu of M lies in [0, 2 theta].
@@ -29,7 +29,7 @@ struct MonitoredStep {
 MonitoredStep runCorner(const std::string& name, const std::string& solverLines, int monitorInterval = 1) {
   const fs::path dir = freshDir("stability", name);
   for (const char* sub : {"system", "constant"})
-    fs::copy(kSource / "tests/data/cases/cornerProjection" / sub, dir / sub, fs::copy_options::recursive);
+    fs::copy(kSource / "tests/data/stability/cornerProjection" / sub, dir / sub, fs::copy_options::recursive);
   { std::ofstream(dir / "system/solver.yaml", std::ios::app) << solverLines; }
   EXPECT_TRUE(replaceOnce(dir / "system/solver.yaml", "monitorInterval: 1", "monitorInterval: " + std::to_string(monitorInterval)));
   MonitoredStep m;
