@@ -4,9 +4,7 @@
 // written: u 0.0205, v 0.0242 at t = 100; u still falling, v level since t = 90).
 // Negative control: the Re = 1000 case's shifting and time step (the particle's own speed in the shift's
 // coefficient, cfl 0.2) are stopped by the health guard at the upstream lid corner (t = 7.4).
-#include "../HardCaseRun.hpp"
-
-#include "../../support/CentrelineDeviation.hpp"
+#include "CavityToT100.hpp"
 
 using namespace sph::test;
 
@@ -15,15 +13,9 @@ constexpr double kLidSpeed = 100;
 }
 
 TEST(StabilityLong, CavityRe3200ToT100IsBoundedAndNearGhia) {
-  const HardCaseRun r = runHardCase("lidDrivenCavityRe3200", "re3200ToT100", {});
-  expectBoundedAndFinite(r, 2 * kLidSpeed);
-  ASSERT_FALSE(r.steps.empty());
-  EXPECT_NEAR(r.steps.back().time, 100, 0.01);
-  const auto u = readDeviation(r.dir / "postProcessing/u_vertical_centreline_vs_reference.csv");
-  const auto v = readDeviation(r.dir / "postProcessing/v_horizontal_centreline_vs_reference.csv");
-  std::cout << "Re 3200 to t = 100 vs Ghia: u RMS " << u.rms << " max " << u.max << "; v RMS " << v.rms << " max " << v.max << "\n";
-  EXPECT_LT(u.rms, 0.025); // deviation_over_scale: already divided by U
-  EXPECT_LT(v.rms, 0.025);
+  const CavityDeviations d = runCavityToT100("lidDrivenCavityRe3200", "re3200ToT100", 2 * kLidSpeed);
+  EXPECT_LT(d.u.rms, 0.025); // deviation_over_scale: already divided by U
+  EXPECT_LT(d.v.rms, 0.025);
 }
 
 TEST(StabilityLong, CavityRe3200WithTheRe1000ShiftingStopsAtTheUpstreamCorner) {

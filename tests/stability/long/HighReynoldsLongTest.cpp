@@ -4,21 +4,13 @@
 // solution is steady while the flow may not be, is printed, not asserted.
 // Negative control: without the limiter on the shifting's Taylor correction (the Re = 3200 case's settings) the run
 // blows up at the downstream lid corner (measured: t = 17.87) and must be stopped by the guard before t = 30.
-#include "../HardCaseRun.hpp"
 #include "../HighReynoldsCase.hpp"
-
-#include "../../support/CentrelineDeviation.hpp"
+#include "CavityToT100.hpp"
 
 using namespace sph::test;
 
 TEST(StabilityLong, CavityRe10000ToT100IsBounded) {
-  const HardCaseRun r = runHardCase("lidDrivenCavityRe10000", "re10000ToT100", {});
-  expectBoundedAndFinite(r, 2 * kRe10000LidSpeed);
-  ASSERT_FALSE(r.steps.empty());
-  EXPECT_NEAR(r.steps.back().time, 100, 0.01);
-  const auto u = readDeviation(r.dir / "postProcessing/u_vertical_centreline_vs_reference.csv");
-  const auto v = readDeviation(r.dir / "postProcessing/v_horizontal_centreline_vs_reference.csv");
-  std::cout << "Re 10 000 to t = 100 vs Ghia: u RMS " << u.rms << " max " << u.max << "; v RMS " << v.rms << " max " << v.max << "\n";
+  runCavityToT100("lidDrivenCavityRe10000", "re10000ToT100", 2 * kRe10000LidSpeed); // deviations printed only
 }
 
 TEST(StabilityLong, CavityRe10000WithTheRe3200SettingsBlowsUpAtTheLidCorner) {
