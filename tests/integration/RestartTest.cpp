@@ -4,7 +4,8 @@
 //    checkpoint writes the same .vtp files, byte for byte, the same .pvd and the same log.csv (but for the
 //    wall-time column) as the uninterrupted run;
 //  - SIGTERM stops a run with exit 0, a readable checkpoint and readable .pvd entries;
-//  - a changed configuration is refused (one line naming the key) unless --force-restart;
+//  - a changed configuration is refused (one line naming the key) unless --force-restart; a forced restart with a
+//    shorter writeInterval writes at it from the restart time;
 //  - a run that fails its health check exits 1 naming step, field and particle, writes VTK/crash.vtp, and
 //    leaves the checkpoints as they were.
 #include "sph/formats/Checkpoint.hpp"
@@ -122,6 +123,28 @@ TEST(Restart, StopFileCheckpointContinuesBitIdentically) {
   const RunResult r = run(c, "--restart");
   ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
   expectSameOutput(a, c);
+}
+
+TEST(Restart, ForcedWithAShorterWriteIntervalWritesAtIt) {
+  const fs::path a = uninterrupted("shorterWrite_a");
+  const fs::path b = copyOf(a, "shorterWrite_b");
+  const auto cps = checkpointsOf(b);
+  for (size_t k = 1; k < cps.size(); ++k) fs::remove(cps[k]); // keep the first scheduled checkpoint (t ~ 0.14)
+  std::string dict = kControlDict;
+  dict.replace(dict.find("writeInterval: 0.1"), 18, "writeInterval: 0.05");
+  writeText(b / "system" / "controlDict.yaml", dict);
+  const RunResult r = run(b, "--restart --force-restart");
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  // the uninterrupted run wrote t = 0, 0.1, 0.2, 0.3; from its checkpoint (t ~ 0.15) the restart writes every
+  // 0.05: t = 0.198, 0.250, 0.296 and the end, 0.302 (measured). Keeping the checkpoint's next write instead, its
+  // first write would come at t >= 0.2.
+  const std::string pvd = readText(b / "VTK" / "cavity.pvd");
+  std::vector<double> times;
+  for (size_t at = pvd.find("timestep=\""); at != std::string::npos; at = pvd.find("timestep=\"", at + 1))
+    times.push_back(std::stod(pvd.substr(at + 10)));
+  ASSERT_EQ(times.size(), 6u) << pvd;
+  EXPECT_LT(times[2], 0.2 - 1e-6);
+  for (size_t k = 3; k + 1 < times.size(); ++k) EXPECT_NEAR(times[k] - times[k - 1], 0.05, 0.005);
 }
 
 TEST(Restart, CorruptNewestCheckpointFallsBackToThePreviousOne) {
