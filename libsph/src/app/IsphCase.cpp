@@ -406,8 +406,9 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     steplog << '\n';
     if (const auto& pm = info.projectionMonitor; pm.measured && root) {
       if (!monitorLog.is_open()) {
-        const bool append = resumed && fs::exists(c.path("postProcessing/projectionMonitor.csv"));
-        monitorLog.open(c.path("postProcessing/projectionMonitor.csv"), append ? std::ios::app : std::ios::trunc);
+        const std::string path = c.path("postProcessing/projectionMonitor.csv");
+        const bool append = resumed && fs::exists(path);
+        monitorLog.open(path, append ? std::ios::app : std::ios::trunc);
         if (!append) monitorLog << "step,time,multiplier,mu,x,y,z\n";
       }
       monitorLog << info.step << ',' << info.time << ',' << pm.multiplier << ',' << pm.mu << ',' << pm.peak[0] << ','

@@ -522,12 +522,12 @@ template <int D> void PressureProjection<D>::monitor(StepState<D>& st, double th
   using Field = typename ParticleCloud<D>::VectorField;
   Field atRest = Field::Zero(n, D); // the extension's affine part: the walls' own velocities
   st.extendToWalls(atRest);
+  bool factored = false; // the matrix depends on the geometry only: one factorisation serves every product
   auto mapM = [&](const Eigen::VectorXd& v) {
     const PpeSystem sys = assemblePpe(st.ppeLaplacian, fluid, im.walls, st.ties, v, 1.0, [](size_t) { return 0.0; },
                                       st.cloud.volume, SurfaceRows<D>(st.surface, grad), [](Index) { return true; },
                                       [](double q) { return q; });
-    if (!pre) return Eigen::VectorXd(Eigen::VectorXd::Zero(n));
-    pre->compute(sys.A);
+    if (!factored) pre->compute(sys.A), factored = true;
     const ConstrainedOperator A{sys.A, sys.w, sys.rowSign, sys.constraint};
     Eigen::VectorXd p = Eigen::VectorXd::Zero(n);
     gmres(A, sys.b, p, *pre, 4000, 1e-10, 50);
