@@ -16,6 +16,9 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib")
 
 option(SPH_BUILD_TESTS "Build the test suite" ON)
 option(SPH_BUILD_BENCH "Build the benchmarks" ON)
+# errno is never read after a math call here: without it a square root is one instruction, and loops over pairs
+# with one vectorise. No result changes (every operation rounds as before).
+add_compile_options(-fno-math-errno)
 option(SPH_SANITIZE "Build with ASan + UBSan (scripts/sanitize.sh)" OFF)
 option(SPH_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 # -march=native: the binaries use every instruction set of the build machine (AVX2, FMA, AVX-512 here) and run

@@ -17,13 +17,28 @@ namespace sph {
 
 namespace {
 
-// Row i's r_ij, w_ij and the grad-w factor at pair p (r_ij as the minimum image, as both backends compute it).
+// The geometry of row i's pairs [begin, end) from their neighbour indices: r_ij (the minimum image, as both
+// backends compute it), w_ij and the grad-w factor -W'(r)/r. In two passes: r_ij and |r_ij|^2, then |r_ij|, W and
+// the factor, a loop without branches or calls that the compiler vectorises (one pass per pair made the square
+// root's latency the loop's). The same bits as pair by pair: every operation is the same, in the same order. Every
+// pair is within the support (|r_ij| < radius, as the search tested), so the kernel's branch beyond it is not taken.
 template <int D, class K>
-inline void writePair(NeighbourList<D>& nl, Index p, const Vec<D>& rij, const KernelEval<K, D>& ker) {
-  const double r = rij.norm();
-  nl.rij.col(p) = rij;
-  nl.w[p] = ker.W(r);
-  nl.gradWFactor[p] = r > 0 ? -ker.dWdr(r) / r : 0.0;
+inline void writeRowGeometry(NeighbourList<D>& nl, Index begin, Index end, const Vec<D>& xi, const ParticleCloud<D>& cloud,
+                             const Box<D>& box, const KernelEval<K, D>& ker) {
+  double* rij = nl.rij.data();
+  double* w = nl.w.data();
+  double* factor = nl.gradWFactor.data();
+  const int* j = nl.neighbour.data();
+  for (Index p = begin; p < end; ++p) {
+    const Vec<D> d = minimumImage<D>(xi, cloud.x(j[p]), box);
+    for (int k = 0; k < D; ++k) rij[D * p + k] = d[k];
+    factor[p] = d.squaredNorm();
+  }
+  for (Index p = begin; p < end; ++p) {
+    const double r = std::sqrt(factor[p]);
+    w[p] = ker.W(r);
+    factor[p] = r > 0 ? -ker.dWdr(r) / r : 0.0;
+  }
 }
 
 template <int D> void checkPeriodicLength(const Box<D>& box, double radius) {
@@ -135,11 +150,7 @@ template <int D, class K> NeighbourList<D> fromPattern(PairPattern pat, const Pa
   nl.searchedRows = std::move(pat.searchedRows);
   allocateGeometry(nl);
 #pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
-    const Vec<D> xi = cloud.x(i);
-    for (Index p = nl.offset[size_t(i)]; p < nl.offset[size_t(i) + 1]; ++p)
-      writePair<D, K>(nl, p, minimumImage<D>(xi, cloud.x(nl.neighbour[size_t(p)]), box), ker);
-  }
+  for (Index i = 0; i < n; ++i) writeRowGeometry<D, K>(nl, nl.offset[size_t(i)], nl.offset[size_t(i) + 1], cloud.x(i), cloud, box, ker);
   return nl;
 }
 
@@ -169,11 +180,9 @@ NeighbourList<D> filter(const PairPattern& candidates, const ParticleCloud<D>& c
     Index q = nl.offset[size_t(i)];
     for (Index p = candidates.offset[size_t(i)]; p < candidates.offset[size_t(i) + 1]; ++p) {
       const int j = candidates.neighbour[size_t(p)];
-      const Vec<D> rij = minimumImage<D>(xi, cloud.x(j), box);
-      if (!(rij.squaredNorm() < radius2)) continue;
-      nl.neighbour[size_t(q)] = j;
-      writePair<D, K>(nl, q++, rij, ker);
+      if (minimumImage<D>(xi, cloud.x(j), box).squaredNorm() < radius2) nl.neighbour[size_t(q++)] = j;
     }
+    writeRowGeometry<D, K>(nl, nl.offset[size_t(i)], q, xi, cloud, box, ker);
   }
   return nl;
 }
