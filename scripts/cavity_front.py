@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The cavity's speed-against-error front: the default case over spacing and Laplacian model.
 
-usage: scripts/cavity_front.py [OUT_DIR] [--models A,B,...] [--sides 50,75,100,150] [--threads 2] [--no-run]
+usage: scripts/cavity_front.py [OUT_DIR] [--models A,B,...] [--sides 50,75,100,150] [--cfl 0.2] [--threads 2] [--no-run]
        (default build/studies/cavityFront; about 1.5 hours for everything on 2 threads; finished runs are reused;
        --no-run: only the report, from the runs there are)
 
@@ -11,6 +11,10 @@ ppe.preconditioner ilut, without which its PPE stalls (docs/results/cavityEdgeCu
 --threads threads. The deviation is the case's own: RMS over the 17 Botella & Peyret (1998) points per centreline,
 divided by U; "error" below is the larger of the u and v RMS. Writes docs/results/cavityFront.md (every run; the
 cheapest setting for each error level) and docs/results/cavityFront.png (wall time against error).
+
+--cfl: time steps besides the case's own. The shift per step is held (its coefficient A cfl h^2 is the diffusion
+number of an explicit step, and above the case's 0.4 it disorders the particles; docs/results/stability.md section
+16): A = 0.4 / cfl and maxShift = cfl (dx per step). A run at the case's own cfl is the case as shipped.
 """
 import os
 import re
@@ -28,8 +32,16 @@ def option(name, default):
     return sys.argv[sys.argv.index(name) + 1] if name in sys.argv else default
 
 
-def make_run(folder, n, model):
-    copy_case("lidDrivenCavityRe1000", folder)
+CASE = "lidDrivenCavityRe1000"
+
+
+def case_cfl():
+    return float(re.search(r"^cfl: *([0-9.e+-]+)", open(os.path.join(ROOT, "cases", CASE, "system", "controlDict.yaml")).read(),
+                           flags=re.M).group(1))
+
+
+def make_run(folder, n, model, cfl):
+    copy_case(CASE, folder)
     dx = 100.0 / n
     w = 3 * dx
     geo = os.path.join(folder, "constant", "geometry.yaml")
@@ -39,11 +51,14 @@ def make_run(folder, n, model):
     edit(os.path.join(folder, "system", "schemes.yaml"), r"^laplacian:.*$", f"laplacian: {model}")
     if model == "EDGE_CUBIC":
         edit(os.path.join(folder, "system", "solver.yaml"), r"^ppe:\n", "ppe:\n  preconditioner: ilut\n")
-
+    if cfl != case_cfl():  # the shift per step held (see the usage)
+        edit(os.path.join(folder, "system", "controlDict.yaml"), r"^cfl:.*$", f"cfl: {cfl!r}")
+        edit(os.path.join(folder, "system", "solver.yaml"), r"^  A:.*$", f"  A: {0.4 / cfl!r}")
+        edit(os.path.join(folder, "system", "solver.yaml"), r"^  maxShift:.*$", f"  maxShift: {cfl!r}")
 
 
 def result(folder):
-    """(u RMS, v RMS, wall seconds, steps) of a finished run, or None."""
+    """(u RMS, v RMS, wall seconds, steps) of a run that reached t = 50 or its steady state, or None."""
     md = os.path.join(folder, "postProcessing", "deviation.md")
     if not os.path.exists(md):
         return None
@@ -52,7 +67,9 @@ def result(folder):
     u = re.search(r"\| u_vertical_centreline \| \d+ \| ([0-9.e+-]+) \|", text)
     v = re.search(r"\| v_horizontal_centreline \| \d+ \| ([0-9.e+-]+) \|", text)
     t = re.search(r"^t = ([0-9.e+]+)", text, flags=re.M)
-    if not (m and u and v and t) or float(t.group(1)) < 50 - 1e-6:
+    log = os.path.join(folder, "log.txt")
+    steady = os.path.exists(log) and "(steady)" in open(log).read()  # stopped at the case's steady-state tolerance
+    if not (m and u and v and t) or (float(t.group(1)) < 50 - 1e-6 and not steady):
         return None
     return float(u.group(1)), float(v.group(1)), float(m.group(2)), int(m.group(1))
 
@@ -63,28 +80,38 @@ def main():
     out = args[0] if args else os.path.join(ROOT, "build", "studies", "cavityFront")
     models = option("--models", "NORMAL,PART_INVERSE2,FULL_INVERSE2,EDGE_CUBIC").split(",")
     sides = [int(s) for s in option("--sides", "50,75,100,150").split(",")]
+    cfls = [float(c) for c in option("--cfl", str(case_cfl())).split(",")]
     threads = option("--threads", "2")
     rows = []
-    for n in sides:
-        for model in models:
-            folder = os.path.join(out, f"{model}_{n}")
-            r = result(folder)
-            if r is None and "--no-run" in sys.argv:
-                ran = os.path.exists(os.path.join(folder, "log.txt"))
-                rows.append((model, n, None if ran else "not run"))
-                continue
-            if r is None:
-                make_run(folder, n, model)
-                p = subprocess.run([BIN, "-case", folder, "-threads", threads, "--no-progress"], capture_output=True, text=True)
-                open(os.path.join(folder, "log.txt"), "w").write(p.stdout + p.stderr)
-                r = result(folder)
-                if r is None:
-                    last = (p.stderr.strip().splitlines() or ["?"])[-1]
-                    print(f"{model} n={n}: did not reach t = 50: {last}", flush=True)
-            if r and r != "not run":
-                print(f"{model} n={n}: u {r[0]:.4f}, v {r[1]:.4f}, {r[2]:.0f} s", flush=True)
-            rows.append((model, n, r))
+    for cfl in cfls:
+        for n in sides:
+            for model in models:
+                rows.append((setting(model, cfl), n, run_one(out, n, model, cfl, threads)))
     report(rows, threads)
+
+
+def setting(model, cfl):
+    return model if cfl == case_cfl() else f"{model}, cfl {cfl:g}"
+
+
+def run_one(out, n, model, cfl, threads):
+    """The run's (u RMS, v RMS, wall s, steps), None if it did not reach t = 50, or "not run"."""
+    folder = os.path.join(out, f"{model}_{n}" + ("" if cfl == case_cfl() else f"_cfl{cfl:g}"))
+    r = result(folder)
+    name = f"{setting(model, cfl)} n={n}"
+    if r is None and "--no-run" in sys.argv:
+        return None if os.path.exists(os.path.join(folder, "log.txt")) else "not run"
+    if r is None:
+        make_run(folder, n, model, cfl)
+        p = subprocess.run([BIN, "-case", folder, "-threads", threads, "--no-progress"], capture_output=True, text=True)
+        open(os.path.join(folder, "log.txt"), "w").write(p.stdout + p.stderr)
+        r = result(folder)
+        if r is None:
+            last = (p.stderr.strip().splitlines() or ["?"])[-1]
+            print(f"{name}: did not reach t = 50: {last}", flush=True)
+    if r:
+        print(f"{name}: u {r[0]:.4f}, v {r[1]:.4f}, {r[2]:.0f} s", flush=True)
+    return r
 
 
 def report(rows, threads):
