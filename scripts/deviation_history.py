@@ -61,20 +61,15 @@ def interpolate(xs, ys, x):
     return ys[k - 1] + w * (ys[k] - ys[k - 1])
 
 
-def main():
-    if len(sys.argv) < 2:
-        print(__doc__)
-        return 2
-    case = sys.argv[1]
-    prefix = sys.argv[2] if len(sys.argv) > 2 else os.path.join(case, "postProcessing", "deviation_history")
+def deviation_history(case):
+    """(header, rows): per sample time, the RMS and maximum deviation of each line with reference data."""
     lines = sample_lines(case)
     refs = {name: read_reference(f, cs) for name, f, _, cs, _ in lines}
     root = os.path.join(case, "postProcessing", "sample")
     if not os.path.isdir(root):
         sys.exit(f"{root}: no samples yet")
-    times = sorted(os.listdir(root), key=float)
-    history = []
-    for t in times:
+    rows = []
+    for t in sorted(os.listdir(root), key=float):
         row = [float(t)]
         for name, _, axis, _, vs in lines:
             path = os.path.join(root, t, name + ".csv")
@@ -84,8 +79,18 @@ def main():
             xs, ys = read_sample(path, axis)
             dev = [(interpolate(xs, ys, x) - v * vs) / vs for x, v in refs[name]]
             row += [(sum(d * d for d in dev) / len(dev)) ** 0.5, max(abs(d) for d in dev)]
-        history.append(row)
-    header = ["time"] + [f"{name}_{k}" for name, *_ in lines for k in ("rms", "max")]
+        rows.append(row)
+    return ["time"] + [f"{name}_{k}" for name, *_ in lines for k in ("rms", "max")], rows
+
+
+def main():
+    if len(sys.argv) < 2:
+        print(__doc__)
+        return 2
+    case = sys.argv[1]
+    prefix = sys.argv[2] if len(sys.argv) > 2 else os.path.join(case, "postProcessing", "deviation_history")
+    lines = sample_lines(case)
+    header, history = deviation_history(case)
     with open(prefix + ".csv", "w") as f:
         f.write(",".join(header) + "\n")
         for row in history:
