@@ -26,6 +26,15 @@ TEST(RunIdentity, MismatchNamesTheKeyOrPlugin) {
   EXPECT_EQ(identityMismatch(a, b), "the configuration changed: physics.viscosity was 0.01, is now absent");
   b.configuration = canonicalConfiguration("controlDict: {cfl: 0.2, deltaT: 0.05}\nphysics: {viscosity: 0.01}\n");
   EXPECT_EQ(identityMismatch(a, b), "the configuration changed: controlDict.deltaT was absent, is now 0.05");
+  // A block's keys in another order are the same configuration; a key added before an old one is named, not the
+  // old key whose line moved (a restart once reported "ppe.tolerance was 1.0e-2, is now 1.0e-2").
+  const RunIdentity c{canonicalConfiguration("ppe: {tolerance: 1.0e-2, solver: gmres}\n"), {}};
+  RunIdentity d = c;
+  d.configuration = canonicalConfiguration("ppe: {solver: gmres, tolerance: 1.0e-2}\n");
+  EXPECT_NE(c.configuration, d.configuration);
+  EXPECT_EQ(identityMismatch(c, d), "");
+  d.configuration = canonicalConfiguration("ppe: {preconditioner: amg, tolerance: 1.0e-2, solver: gmres}\n");
+  EXPECT_EQ(identityMismatch(c, d), "the configuration changed: ppe.preconditioner was absent, is now amg");
   b = a;
   b.plugins = {"L=b.so"};
   EXPECT_EQ(identityMismatch(a, b), "the plugin set changed: was L=a.so, is now L=b.so");

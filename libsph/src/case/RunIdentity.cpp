@@ -65,20 +65,25 @@ RunIdentity runIdentity(const Case& c, const Registry& registry, const std::vect
 
 std::string identityMismatch(const RunIdentity& then, const RunIdentity& now) {
   if (then.configuration != now.configuration) {
-    const auto a = lines(then.configuration), b = lines(now.configuration);
+    // Compared key by key: the same keys with the same values in another order (a block's keys reordered in a
+    // file) are the same configuration. Reported: the first key, in the new order, whose value changed or that is
+    // new; else the first that is gone.
     std::map<std::string, std::string> va, vb;
-    for (const auto& l : a) va.insert(splitLine(l));
-    for (const auto& l : b) vb.insert(splitLine(l));
-    size_t i = 0;
-    while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
-    const std::string ka = i < a.size() ? splitLine(a[i]).first : std::string();
-    const std::string kb = i < b.size() ? splitLine(b[i]).first : std::string();
-    const std::string key = !kb.empty() && !va.count(kb) ? kb : !ka.empty() ? ka : kb;
+    for (const auto& l : lines(then.configuration)) va.insert(splitLine(l));
+    for (const auto& l : lines(now.configuration)) vb.insert(splitLine(l));
     auto value = [](const std::map<std::string, std::string>& m, const std::string& k) {
       const auto it = m.find(k);
       return it == m.end() ? std::string("absent") : it->second;
     };
-    return "the configuration changed: " + key + " was " + value(va, key) + ", is now " + value(vb, key);
+    auto changed = [&](const std::string& key) {
+      return "the configuration changed: " + key + " was " + value(va, key) + ", is now " + value(vb, key);
+    };
+    for (const auto& l : lines(now.configuration)) {
+      const auto [key, v] = splitLine(l);
+      if (value(va, key) != v) return changed(key);
+    }
+    for (const auto& l : lines(then.configuration))
+      if (!vb.count(splitLine(l).first)) return changed(splitLine(l).first);
   }
   if (then.plugins != now.plugins) {
     std::vector<std::string> gone, added;
