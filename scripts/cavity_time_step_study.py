@@ -28,14 +28,16 @@ from deviation_history import deviation_history  # noqa: E402
 from plotting_env import ensure_matplotlib  # noqa: E402
 
 CASE = "lidDrivenCavityRe1000"
-# (cfl, A, maxShift, limiter); the first is the case as shipped
+# (cfl, A, maxShift, limiter); the report marks the case's own
 VARIANTS = [
     (0.2, 2.0, 0.2, "none"),
     (0.2, 2.0, 0.2, "bounded"),
     (0.2, 1.3333, 0.2, "bounded"),
+    (0.2, 1.0, 0.2, "bounded"),
     (0.3, 2.0, 0.2, "none"),
     (0.3, 1.3333, 0.3, "none"),
     (0.3, 1.3333, 0.3, "bounded"),
+    (0.3, 1.0, 0.3, "bounded"),
     (0.4, 2.0, 0.2, "none"),
     (0.4, 1.0, 0.4, "none"),
     (0.4, 1.0, 0.4, "bounded"),
@@ -54,7 +56,15 @@ def make_run(folder, v):
     solver = os.path.join(folder, "system", "solver.yaml")
     edit(solver, r"^  A:.*$", f"  A: {A!r}")
     edit(solver, r"^  maxShift:.*$", f"  maxShift: {shift!r}")
-    edit(solver, r"^  enabled: true$", f"  enabled: true\n  limiter: {limiter}")
+    edit(solver, r"^  limiter:.*$", f"  limiter: {limiter}")
+
+
+def case_settings():
+    """The case's own (cfl, A, maxShift, limiter)."""
+    control = open(os.path.join(ROOT, "cases", CASE, "system", "controlDict.yaml")).read()
+    solver = open(os.path.join(ROOT, "cases", CASE, "system", "solver.yaml")).read()
+    get = lambda text, key: re.search(rf"^ *{key}: *([^ #\n]+)", text, flags=re.M).group(1)  # noqa: E731
+    return float(get(control, "cfl")), float(get(solver, "A")), float(get(solver, "maxShift")), get(solver, "limiter")
 
 
 def outcome(folder):
@@ -76,7 +86,7 @@ def outcome(folder):
 
 def step_log(folder):
     with open(os.path.join(folder, "postProcessing", "log.csv")) as f:
-        rows = list(csv.DictReader(f))
+        rows = [r for r in csv.DictReader(f) if r.get("ill_conditioned_rows")]  # (a running run's last line may be partial)
     n = max(len(rows), 1)
     return len(rows), sum(float(r["ppe_iterations"]) for r in rows) / n, sum(float(r["ill_conditioned_rows"]) for r in rows) / n
 
@@ -118,7 +128,7 @@ def report(out):
     for v in VARIANTS:
         folder = os.path.join(out, name(v))
         end, dev, seconds = outcome(folder)
-        cells = [f"{v[0]:g}", f"{v[1]:g}", f"{v[0] * v[1]:.2f}", f"{v[2]:g}", v[3], end]
+        cells = [f"{v[0]:g}", f"{v[1]:g}", f"{v[0] * v[1]:.2f}", f"{v[2]:g}", v[3] + (" (**the case**)" if v == case_settings() else ""), end]
         if os.path.exists(os.path.join(folder, "postProcessing", "log.csv")) and end != "not run":
             steps, its, ill = step_log(folder)
             mean = ""
