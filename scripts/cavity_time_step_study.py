@@ -97,6 +97,7 @@ def main():
     jobs = int(sys.argv[sys.argv.index("--jobs") + 1]) if "--jobs" in sys.argv else 2
     if "--no-run" not in sys.argv:
         pending = [v for v in VARIANTS if outcome(os.path.join(out, name(v)))[0] in ("not run", "did not finish")]
+        pending.sort(key=lambda v: v[3] != "bounded")  # the limited variants first: the controls without it stop early
         running = []
         while pending or running:
             while pending and len(running) < jobs:
@@ -118,10 +119,13 @@ def report(out):
     lines = ["# The Re = 1000 cavity: time step against the shift per step", "",
              "`scripts/cavity_time_step_study.py`: cases/lidDrivenCavityRe1000 with cfl, shifting.A, shifting.maxShift (dx",
              "per step) and shifting.limiter changed, the rest as shipped (to t = 50 or the steady-state stop). One",
-             "thread per run, two runs at a time: wall times compare within this table only. A cfl is the diffusion",
+             "thread per run, beside one or two other runs: the wall times are rough, the steps and PPE iterations are",
+             "the cost (the case's 2-thread time: its README). A cfl is the diffusion",
              "number of the shift's explicit step, A the shift per unit time. Deviation: RMS / U from Botella & Peyret",
              "(1998) on the case's 17 points per centreline, at the end, and averaged over the samples of the last 10 L/U",
-             "before it (one per L/U). Per step: PPE iterations and ill-conditioned rows, averaged over the run.", "",
+             "before it (one per L/U). Per step: PPE iterations and ill-conditioned rows, averaged over the run.",
+             "What the rows show, and why the case runs at cfl 0.3 with A = 1.3333: `firstOrderSuspects.md`, section",
+             "\"The time step moves the steady deviation\".", "",
              "| cfl | A | A cfl | maxShift | limiter | end | u RMS | v RMS | u, v over the last 10 L/U | steps | PPE its | ill rows | wall s |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     histories = {}
