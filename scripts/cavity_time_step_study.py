@@ -158,7 +158,9 @@ def report(out):
     for ax, line in zip(axes, ("u_vertical_centreline_rms", "v_horizontal_centreline_rms")):
         for v, (header, rows) in histories.items():
             k = header.index(line)
-            ax.semilogy([r[0] for r in rows], [r[k] for r in rows], label="cfl {:g}, A {:g}, maxShift {:g}, {}".format(*v))
+            case = v == case_settings()
+            ax.semilogy([r[0] for r in rows], [r[k] for r in rows], lw=2.5 if case else 1.2,
+                        label="cfl {:g}, A {:g}, maxShift {:g}, {}".format(*v) + (" (the case)" if case else ""))
         ax.set_xlabel("t [L/U]")
         ax.set_title(line.replace("_rms", "") + ": RMS / U against Botella & Peyret")
         ax.set_ylim(0.005, 0.1)

@@ -1,7 +1,7 @@
 // Hard case 8 (label stability-long): cases/lidDrivenCavityRe3200 (100 x 100, Re = 3200) as shipped, to t = 100 L/U
 // (83,300 steps, about 40 minutes on one core). It must finish bounded and finite (max speed below 2 U, no health-
-// guard stop) and match Ghia et al. (1982) at Re = 3200 within RMS 0.025 U on both centrelines (measured when
-// written: u 0.0205, v 0.0242 at t = 100; u still falling, v level since t = 90).
+// guard stop) and match Ghia et al. (1982) at Re = 3200 within RMS 0.025 U on both centrelines (measured with the
+// case's shifting A = 1 and limiter: u 0.0182, v 0.0223 at t = 100; with A = 2 and no limiter 0.0205 / 0.0242).
 // Negative control: the Re = 1000 case's shifting and time step (the particle's own speed in the shift's
 // coefficient, cfl 0.2) are stopped by the health guard at the upstream lid corner (t = 7.4).
 #include "CavityToT100.hpp"
