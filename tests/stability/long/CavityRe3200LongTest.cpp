@@ -2,8 +2,9 @@
 // (83,300 steps, about 40 minutes on one core). It must finish bounded and finite (max speed below 2 U, no health-
 // guard stop) and match Ghia et al. (1982) at Re = 3200 within RMS 0.025 U on both centrelines (measured with the
 // case's shifting A = 1 and limiter: u 0.0182, v 0.0223 at t = 100; with A = 2 and no limiter 0.0205 / 0.0242).
-// Negative control: the Re = 1000 case's shifting and time step (the particle's own speed in the shift's
-// coefficient, cfl 0.2) are stopped by the health guard at the upstream lid corner (t = 7.4).
+// Negative control: the particle's own speed in the shift's coefficient, at cfl 0.2, is stopped by the health guard
+// (with A = 2 and no limiter at the upstream lid corner at t = 7.4; with the case's A = 1 and limiter the velocity
+// blows up at the downstream lid corner at t = 0.16).
 #include "CavityToT100.hpp"
 
 using namespace sph::test;
@@ -18,7 +19,7 @@ TEST(StabilityLong, CavityRe3200ToT100IsBoundedAndNearGhia) {
   EXPECT_LT(d.v.rms, 0.025);
 }
 
-TEST(StabilityLong, CavityRe3200WithTheRe1000ShiftingStopsAtTheUpstreamCorner) {
+TEST(StabilityLong, CavityRe3200WithTheParticleSpeedInTheShiftIsStopped) {
   const HardCaseRun r = runHardCase("lidDrivenCavityRe3200", "re3200ParticleSpeed", {{"system/controlDict.yaml", {{"cfl", "cfl: 0.2"}}}},
                                     [](const fs::path& dir) {
                                       ASSERT_TRUE(replaceOnce(dir / "system/solver.yaml", "  speed: reference", "  speed: particle"));
