@@ -56,15 +56,20 @@ def make_run(folder, v):
     solver = os.path.join(folder, "system", "solver.yaml")
     edit(solver, r"^  A:.*$", f"  A: {A!r}")
     edit(solver, r"^  maxShift:.*$", f"  maxShift: {shift!r}")
-    edit(solver, r"^  limiter:.*$", f"  limiter: {limiter}")
+    if re.search(r"^  limiter:", open(solver).read(), flags=re.M):
+        edit(solver, r"^  limiter:.*$", f"  limiter: {limiter}")
+    else:
+        edit(solver, r"^  enabled: true$", f"  enabled: true\n  limiter: {limiter}")
 
 
 def case_settings():
     """The case's own (cfl, A, maxShift, limiter)."""
     control = open(os.path.join(ROOT, "cases", CASE, "system", "controlDict.yaml")).read()
     solver = open(os.path.join(ROOT, "cases", CASE, "system", "solver.yaml")).read()
-    get = lambda text, key: re.search(rf"^ *{key}: *([^ #\n]+)", text, flags=re.M).group(1)  # noqa: E731
-    return float(get(control, "cfl")), float(get(solver, "A")), float(get(solver, "maxShift")), get(solver, "limiter")
+    def get(text, key, default=None):
+        m = re.search(rf"^ *{key}: *([^ #\n]+)", text, flags=re.M)
+        return m.group(1) if m else default
+    return float(get(control, "cfl")), float(get(solver, "A")), float(get(solver, "maxShift")), get(solver, "limiter", "none")
 
 
 def outcome(folder):
@@ -124,8 +129,8 @@ def report(out):
              "number of the shift's explicit step, A the shift per unit time. Deviation: RMS / U from Botella & Peyret",
              "(1998) on the case's 17 points per centreline, at the end, and averaged over the samples of the last 10 L/U",
              "before it (one per L/U). Per step: PPE iterations and ill-conditioned rows, averaged over the run.",
-             "What the rows show, and why the case runs at cfl 0.3 with A = 1.3333: `firstOrderSuspects.md`, section",
-             "\"The time step moves the steady deviation\".", "",
+             "What the rows show, and why the case keeps cfl 0.2 with A = 2 (cfl 0.3 with A = 1.3333 fails at 50 and 75",
+             "particles per side): `firstOrderSuspects.md`, section \"The time step moves the steady deviation\".", "",
              "| cfl | A | A cfl | maxShift | limiter | end | u RMS | v RMS | u, v over the last 10 L/U | steps | PPE its | ill rows | wall s |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     histories = {}

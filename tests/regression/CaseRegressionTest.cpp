@@ -160,9 +160,9 @@ TEST(Regression, TaylorGreenExtrapolatedWarmStartSavesIterations) {
 
 // ppe.warmStart: average. At projectionTheta < 1 the divergence left in u^n+1 is -(1 - theta) / theta that of u^n,
 // so the pressure alternates from step to step, and the mean of the last two solutions starts the solve closer
-// than the last one alone (the control). The shipped Re = 1000 cavity (theta 0.6, GMRES 1e-2, cfl 0.3) to t = 1:
-// measured 19.16 products per step against 20.20 (0.948; the same bits on any thread count). At cfl 0.2 it was
-// 15.1 against 16.5 (0.92), and 14.6 against 16.0 on a restart segment at t = 45.
+// than the last one alone (the control). The shipped Re = 1000 cavity (theta 0.6, GMRES 1e-2) to t = 1:
+// measured 15.1 products per step against 16.5 (0.92; 0.955 to t = 0.5), and 14.6 against 16.0 on a restart
+// segment at t = 45.
 TEST(Regression, CavityRe1000AverageWarmStartSavesProducts) {
   std::map<std::string, double> products;
   for (const std::string warm : {"previous", "average"}) {
