@@ -14,7 +14,9 @@ cheapest setting for each error level) and docs/results/cavityFront.png (wall ti
 
 --cfl: time steps besides the case's own. The shift per step is held (its coefficient A cfl h^2 is the diffusion
 number of an explicit step, and above the case's 0.4 it disorders the particles; docs/results/stability.md section
-16): A = 0.4 / cfl and maxShift = cfl (dx per step). A run at the case's own cfl is the case as shipped.
+16): A = 0.4 / cfl and maxShift = cfl (dx per step), with shifting.limiter bounded, without which the downstream
+lid corner empties at cfl 0.3 and 0.4 (docs/results/cavityTimeStep.md). A run at the case's own cfl is the case as
+shipped.
 """
 import os
 import re
@@ -55,6 +57,8 @@ def make_run(folder, n, model, cfl):
         edit(os.path.join(folder, "system", "controlDict.yaml"), r"^cfl:.*$", f"cfl: {cfl!r}")
         edit(os.path.join(folder, "system", "solver.yaml"), r"^  A:.*$", f"  A: {0.4 / cfl!r}")
         edit(os.path.join(folder, "system", "solver.yaml"), r"^  maxShift:.*$", f"  maxShift: {cfl!r}")
+        if "  limiter:" not in open(os.path.join(folder, "system", "solver.yaml")).read():  # needed at a larger step
+            edit(os.path.join(folder, "system", "solver.yaml"), r"^  enabled: true$", "  enabled: true\n  limiter: bounded")
 
 
 def result(folder):
