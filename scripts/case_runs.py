@@ -26,6 +26,32 @@ def edit(path, pattern, replacement):
     open(path, "w").write(new)
 
 
+def case_value(name, part, key, default=None):
+    """The value of the first `key: value` line (any indentation, comment stripped) of cases/<name>/system/<part>.yaml,
+    or default when there is none."""
+    text = open(os.path.join(ROOT, "cases", name, "system", part + ".yaml")).read()
+    m = re.search(rf"^ *{re.escape(key)}: *([^ #\n]+)", text, flags=re.M)
+    return m.group(1) if m else default
+
+
+def set_block_key(path, block, key, value):
+    """Set `key: value` inside the top-level block `block:` of a YAML file in block style: the key's line replaced,
+    or added as the block's first line when the block does not have it (an error when there is no such block)."""
+    lines = open(path).read().split("\n")
+    start = next((i for i, l in enumerate(lines) if re.match(re.escape(block) + r"\s*:\s*(#.*)?$", l)), None)
+    if start is None:
+        raise SystemExit(f"{path}: no block {block}:")
+    end = start + 1
+    while end < len(lines) and lines[end].startswith(" "):
+        end += 1
+    at = next((i for i in range(start + 1, end) if re.match(r"\s+" + re.escape(key) + r"\s*:", lines[i])), None)
+    if at is None:
+        lines.insert(start + 1, f"  {key}: {value}")
+    else:
+        lines[at] = f"  {key}: {value}"
+    open(path, "w").write("\n".join(lines))
+
+
 def run_diffusion_case(folder, threads=2):
     """Run sphRun on the folder; None if it failed, else the last history row's error, the largest undershoot,
     the iterations of the last solve and the timings."""

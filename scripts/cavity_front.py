@@ -18,6 +18,7 @@ number of an explicit step, and above the case's 0.4 it disorders the particles;
 lid corner empties at cfl 0.3 and 0.4 (docs/results/cavityTimeStep.md). A run at the case's own cfl is the case as
 shipped.
 """
+import functools
 import os
 import re
 import subprocess
@@ -25,7 +26,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plotting_env import ensure_matplotlib  # noqa: E402
-from case_runs import BIN, ROOT, copy_case, edit  # noqa: E402
+from case_runs import BIN, ROOT, case_value, copy_case, edit, set_block_key  # noqa: E402
 
 LEVELS = [0.03, 0.02, 0.015, 0.0125, 0.01]
 
@@ -37,9 +38,9 @@ def option(name, default):
 CASE = "lidDrivenCavityRe1000"
 
 
+@functools.lru_cache(maxsize=None)
 def case_cfl():
-    return float(re.search(r"^cfl: *([0-9.e+-]+)", open(os.path.join(ROOT, "cases", CASE, "system", "controlDict.yaml")).read(),
-                           flags=re.M).group(1))
+    return float(case_value(CASE, "controlDict", "cfl"))
 
 
 def make_run(folder, n, model, cfl):
@@ -53,12 +54,10 @@ def make_run(folder, n, model, cfl):
     edit(os.path.join(folder, "system", "schemes.yaml"), r"^laplacian:.*$", f"laplacian: {model}")
     if model == "EDGE_CUBIC":
         edit(os.path.join(folder, "system", "solver.yaml"), r"^ppe:\n", "ppe:\n  preconditioner: ilut\n")
-    if cfl != case_cfl():  # the shift per step held (see the usage)
+    if cfl != case_cfl():  # the shift per step held, with the limiter (see the usage)
         edit(os.path.join(folder, "system", "controlDict.yaml"), r"^cfl:.*$", f"cfl: {cfl!r}")
-        edit(os.path.join(folder, "system", "solver.yaml"), r"^  A:.*$", f"  A: {0.4 / cfl!r}")
-        edit(os.path.join(folder, "system", "solver.yaml"), r"^  maxShift:.*$", f"  maxShift: {cfl!r}")
-        if "  limiter:" not in open(os.path.join(folder, "system", "solver.yaml")).read():  # needed at a larger step
-            edit(os.path.join(folder, "system", "solver.yaml"), r"^  enabled: true$", "  enabled: true\n  limiter: bounded")
+        for key, value in (("A", 0.4 / cfl), ("maxShift", cfl), ("limiter", "bounded")):
+            set_block_key(os.path.join(folder, "system", "solver.yaml"), "shifting", key, value)
 
 
 def result(folder):

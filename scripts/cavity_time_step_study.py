@@ -23,7 +23,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from case_runs import BIN, ROOT, copy_case, edit  # noqa: E402
+from case_runs import BIN, ROOT, case_value, copy_case, edit, set_block_key  # noqa: E402
 from deviation_history import deviation_history  # noqa: E402
 from plotting_env import ensure_matplotlib  # noqa: E402
 
@@ -54,22 +54,14 @@ def make_run(folder, v):
     copy_case(CASE, folder)
     edit(os.path.join(folder, "system", "controlDict.yaml"), r"^cfl:.*$", f"cfl: {cfl!r}")
     solver = os.path.join(folder, "system", "solver.yaml")
-    edit(solver, r"^  A:.*$", f"  A: {A!r}")
-    edit(solver, r"^  maxShift:.*$", f"  maxShift: {shift!r}")
-    if re.search(r"^  limiter:", open(solver).read(), flags=re.M):
-        edit(solver, r"^  limiter:.*$", f"  limiter: {limiter}")
-    else:
-        edit(solver, r"^  enabled: true$", f"  enabled: true\n  limiter: {limiter}")
+    for key, value in (("A", A), ("maxShift", shift), ("limiter", limiter)):
+        set_block_key(solver, "shifting", key, value)
 
 
 def case_settings():
     """The case's own (cfl, A, maxShift, limiter)."""
-    control = open(os.path.join(ROOT, "cases", CASE, "system", "controlDict.yaml")).read()
-    solver = open(os.path.join(ROOT, "cases", CASE, "system", "solver.yaml")).read()
-    def get(text, key, default=None):
-        m = re.search(rf"^ *{key}: *([^ #\n]+)", text, flags=re.M)
-        return m.group(1) if m else default
-    return float(get(control, "cfl")), float(get(solver, "A")), float(get(solver, "maxShift")), get(solver, "limiter", "none")
+    return (float(case_value(CASE, "controlDict", "cfl")), float(case_value(CASE, "solver", "A")),
+            float(case_value(CASE, "solver", "maxShift")), case_value(CASE, "solver", "limiter", "none"))
 
 
 def outcome(folder):
@@ -134,10 +126,11 @@ def report(out):
              "| cfl | A | A cfl | maxShift | limiter | end | u RMS | v RMS | u, v over the last 10 L/U | steps | PPE its | ill rows | wall s |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     histories = {}
+    shipped = case_settings()
     for v in VARIANTS:
         folder = os.path.join(out, name(v))
         end, dev, seconds = outcome(folder)
-        cells = [f"{v[0]:g}", f"{v[1]:g}", f"{v[0] * v[1]:.2f}", f"{v[2]:g}", v[3] + (" (**the case**)" if v == case_settings() else ""), end]
+        cells = [f"{v[0]:g}", f"{v[1]:g}", f"{v[0] * v[1]:.2f}", f"{v[2]:g}", v[3] + (" (**the case**)" if v == shipped else ""), end]
         if os.path.exists(os.path.join(folder, "postProcessing", "log.csv")) and end != "not run":
             steps, its, ill = step_log(folder)
             mean = ""
@@ -163,7 +156,7 @@ def report(out):
     for ax, line in zip(axes, ("u_vertical_centreline_rms", "v_horizontal_centreline_rms")):
         for v, (header, rows) in histories.items():
             k = header.index(line)
-            case = v == case_settings()
+            case = v == shipped
             ax.semilogy([r[0] for r in rows], [r[k] for r in rows], lw=2.5 if case else 1.2,
                         label="cfl {:g}, A {:g}, maxShift {:g}, {}".format(*v) + (" (the case)" if case else ""))
         ax.set_xlabel("t [L/U]")

@@ -89,7 +89,6 @@ def main():
         return 2
     case = sys.argv[1]
     prefix = sys.argv[2] if len(sys.argv) > 2 else os.path.join(case, "postProcessing", "deviation_history")
-    lines = sample_lines(case)
     header, history = deviation_history(case)
     with open(prefix + ".csv", "w") as f:
         f.write(",".join(header) + "\n")
@@ -105,7 +104,7 @@ def main():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 4))
-    for j, (name, *_) in enumerate(lines):
+    for j, name in enumerate(h[: -len("_rms")] for h in header[1::2]):
         ax.semilogy([r[0] for r in history], [r[1 + 2 * j] for r in history], label=f"{name} RMS")
         ax.semilogy([r[0] for r in history], [r[2 + 2 * j] for r in history], "--", label=f"{name} max")
     ax.axhline(0.01, color="grey", lw=0.8, ls=":")

@@ -68,9 +68,10 @@ std::string identityMismatch(const RunIdentity& then, const RunIdentity& now) {
     // Compared key by key: the same keys with the same values in another order (a block's keys reordered in a
     // file) are the same configuration. Reported: the first key, in the new order, whose value changed or that is
     // new; else the first that is gone.
+    const auto a = lines(then.configuration), b = lines(now.configuration);
     std::map<std::string, std::string> va, vb;
-    for (const auto& l : lines(then.configuration)) va.insert(splitLine(l));
-    for (const auto& l : lines(now.configuration)) vb.insert(splitLine(l));
+    for (const auto& l : a) va.insert(splitLine(l));
+    for (const auto& l : b) vb.insert(splitLine(l));
     auto value = [](const std::map<std::string, std::string>& m, const std::string& k) {
       const auto it = m.find(k);
       return it == m.end() ? std::string("absent") : it->second;
@@ -78,12 +79,14 @@ std::string identityMismatch(const RunIdentity& then, const RunIdentity& now) {
     auto changed = [&](const std::string& key) {
       return "the configuration changed: " + key + " was " + value(va, key) + ", is now " + value(vb, key);
     };
-    for (const auto& l : lines(now.configuration)) {
+    for (const auto& l : b) {
       const auto [key, v] = splitLine(l);
       if (value(va, key) != v) return changed(key);
     }
-    for (const auto& l : lines(then.configuration))
-      if (!vb.count(splitLine(l).first)) return changed(splitLine(l).first);
+    for (const auto& l : a) {
+      const std::string key = splitLine(l).first;
+      if (!vb.count(key)) return changed(key);
+    }
   }
   if (then.plugins != now.plugins) {
     std::vector<std::string> gone, added;

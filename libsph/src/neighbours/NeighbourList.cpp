@@ -17,28 +17,25 @@ namespace sph {
 
 namespace {
 
-// The geometry of row i's pairs [begin, end) from their neighbour indices: r_ij (the minimum image, as both
-// backends compute it), w_ij and the grad-w factor -W'(r)/r. In two passes: r_ij and |r_ij|^2, then |r_ij|, W and
-// the factor, a loop without branches or calls that the compiler vectorises (one pass per pair made the square
-// root's latency the loop's). The same bits as pair by pair: every operation is the same, in the same order. Every
-// pair is within the support (|r_ij| < radius, as the search tested), so the kernel's branch beyond it is not taken.
-template <int D, class K>
-inline void writeRowGeometry(NeighbourList<D>& nl, Index begin, Index end, const Vec<D>& xi, const ParticleCloud<D>& cloud,
-                             const Box<D>& box, const KernelEval<K, D>& ker) {
-  double* rij = nl.rij.data();
+// The kernel values of pairs [begin, end) whose r_ij is written and whose gradWFactor holds |r_ij|^2 for now: |r_ij|,
+// w_ij and the grad-w factor -W'(r)/r. A loop of its own, without branches or calls, that the compiler vectorises
+// (with r_ij in the same pass per pair, the square root's latency was the loop's). The same bits as pair by pair:
+// every operation is the same, in the same order. Every pair is within the support (|r_ij| < radius, as the search
+// tested), so the kernel's branch beyond it is not taken.
+template <int D, class K> inline void writeKernelValues(NeighbourList<D>& nl, Index begin, Index end, const KernelEval<K, D>& ker) {
   double* w = nl.w.data();
   double* factor = nl.gradWFactor.data();
-  const int* j = nl.neighbour.data();
-  for (Index p = begin; p < end; ++p) {
-    const Vec<D> d = minimumImage<D>(xi, cloud.x(j[p]), box);
-    for (int k = 0; k < D; ++k) rij[D * p + k] = d[k];
-    factor[p] = d.squaredNorm();
-  }
   for (Index p = begin; p < end; ++p) {
     const double r = std::sqrt(factor[p]);
     w[p] = ker.W(r);
     factor[p] = r > 0 ? -ker.dWdr(r) / r : 0.0;
   }
+}
+
+// Pair p's r_ij (the minimum image, as both backends compute it), and |r_ij|^2 in gradWFactor for writeKernelValues.
+template <int D> inline void writeSeparation(NeighbourList<D>& nl, Index p, const Vec<D>& rij) {
+  for (int k = 0; k < D; ++k) nl.rij.data()[D * p + k] = rij[k];
+  nl.gradWFactor.data()[p] = rij.squaredNorm();
 }
 
 template <int D> void checkPeriodicLength(const Box<D>& box, double radius) {
@@ -150,7 +147,12 @@ template <int D, class K> NeighbourList<D> fromPattern(PairPattern pat, const Pa
   nl.searchedRows = std::move(pat.searchedRows);
   allocateGeometry(nl);
 #pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) writeRowGeometry<D, K>(nl, nl.offset[size_t(i)], nl.offset[size_t(i) + 1], cloud.x(i), cloud, box, ker);
+  for (Index i = 0; i < n; ++i) {
+    const Vec<D> xi = cloud.x(i);
+    const Index b = nl.offset[size_t(i)], e = nl.offset[size_t(i) + 1];
+    for (Index p = b; p < e; ++p) writeSeparation<D>(nl, p, minimumImage<D>(xi, cloud.x(nl.neighbour[size_t(p)]), box));
+    writeKernelValues<D, K>(nl, b, e, ker);
+  }
   return nl;
 }
 
@@ -180,9 +182,12 @@ NeighbourList<D> filter(const PairPattern& candidates, const ParticleCloud<D>& c
     Index q = nl.offset[size_t(i)];
     for (Index p = candidates.offset[size_t(i)]; p < candidates.offset[size_t(i) + 1]; ++p) {
       const int j = candidates.neighbour[size_t(p)];
-      if (minimumImage<D>(xi, cloud.x(j), box).squaredNorm() < radius2) nl.neighbour[size_t(q++)] = j;
+      const Vec<D> rij = minimumImage<D>(xi, cloud.x(j), box);
+      if (!(rij.squaredNorm() < radius2)) continue;
+      nl.neighbour[size_t(q)] = j;
+      writeSeparation<D>(nl, q++, rij);
     }
-    writeRowGeometry<D, K>(nl, nl.offset[size_t(i)], q, xi, cloud, box, ker);
+    writeKernelValues<D, K>(nl, nl.offset[size_t(i)], q, ker);
   }
   return nl;
 }

@@ -527,7 +527,10 @@ template <int D> void PressureProjection<D>::monitor(StepState<D>& st, double th
     const PpeSystem sys = assemblePpe(st.ppeLaplacian, fluid, im.walls, st.ties, v, 1.0, [](size_t) { return 0.0; },
                                       st.cloud.volume, SurfaceRows<D>(st.surface, grad), [](Index) { return true; },
                                       [](double q) { return q; });
-    if (!factored) pre->compute(sys.A), factored = true;
+    if (!factored) {
+      pre->compute(sys.A);
+      factored = true;
+    }
     const ConstrainedOperator A{sys.A, sys.w, sys.rowSign, sys.constraint};
     Eigen::VectorXd p = Eigen::VectorXd::Zero(n);
     gmres(A, sys.b, p, *pre, 4000, 1e-10, 50);
