@@ -7,7 +7,7 @@
 #   scripts/cavity_botella_study.sh singular|cornersAtRest|regularised N [N ...]
 #
 # Walls are 3 dx thick at every N. Runs go to ${STUDY_DIR:-build/studies}/cavity_<variant>_N<N> on ${THREADS:-2}
-# threads (ENDTIME overrides t = 50); a finished run is reused. scripts/cavity_self_convergence.py compares runs.
+# threads (ENDTIME overrides t = 50, CFL the case's cfl 0.2, SPH_BIN build/bin); a finished run is reused. scripts/cavity_self_convergence.py compares runs.
 # SOLVER="key: value; key: value" replaces (or adds) keys of the case's system/solver.yaml, a dotted key one
 # inside its block, e.g. SOLVER="timeScheme: midpoint; projectionTheta: 0.5" or SOLVER="shifting.A: 4"; NAME
 # names such a study's runs (cavity_<variant>_<NAME>_N<N>).
@@ -80,7 +80,8 @@ for kv in settings:
 open(path, "w").write("\n".join(lines))
 PY
     if [[ -n ${ENDTIME:-} ]]; then sed -i "s/^endTime:.*/endTime: $ENDTIME/" "$run/system/controlDict.yaml"; fi
-    build/bin/sphRun -case "$run" -threads "${THREADS:-2}" --no-progress > "$run/log.txt" 2>&1 ||
+    if [[ -n ${CFL:-} ]]; then sed -i "s/^cfl:.*/cfl: $CFL/" "$run/system/controlDict.yaml"; fi
+    "${SPH_BIN:-build/bin}/sphRun" -case "$run" -threads "${THREADS:-2}" --no-progress > "$run/log.txt" 2>&1 ||
       { echo "$run: failed: $(tail -1 "$run/log.txt")"; continue; }
   fi
   echo "$run: $(grep -o 'in [0-9.]* s' "$run/log.txt" | tail -1)"

@@ -5,6 +5,9 @@
 //    1/2 dr . H dr, which the test also checks;
 //  - the speed in D = A h |u| dt: with speed: reference a particle at rest is shifted by A h U_ref dt |grad C|, with
 //    the particle's own speed (the negative control) it stays; a scene without a reference velocity refuses it;
+//    with speed: strain the shift per unit concentration gradient is A h (h |S|) dt in a simple shear (|S| = its
+//    rate), capped at diffusionLimit h^2 in a fast one, and nothing in a rigid rotation (S = 0), which the
+//    particle's own speed (the negative control) does shift; diffusionLimit with another speed is refused;
 //  - limiter: bounded leaves the smooth fields' corrected values as they are, bit for bit, and keeps a velocity
 //    with a jump (a unit step across x = 12, where grad u is O(1/dx)) within [0, 1], which the unbounded
 //    correction (the negative control) overshoots.
@@ -31,18 +34,24 @@ template <int D> double quadratic(int which, const Vec<D>& x) {
   }
 }
 
+// The velocity field: the quadratics above, at rest, a simple shear u = (rate (y - 12), 0) or a rigid rotation
+// u = rate (-(y - 12), x - 12).
+enum class Flow { Quadratic, AtRest, Shear, Rotation };
+
 struct Shifted {
   double lowestU = 0, highestU = 0; // range of the corrected u_x over the interior particles
   double worstQuadratic = 0; // largest |value - field(x + dr)| over the interior particles
   double worstLinear = 0;    // largest |1/2 dr . H dr| of the same particles (what the linear form misses)
   double largestShift = 0;
+  double leastPerGradient = 0, mostPerGradient = 0; // range of |dr| / |grad C| over the interior particles
 };
 
 // A jittered lattice (24 x 24, or 12^3; dx = 1, h = 1.3) in a periodic box; only particles 3 dx or more from its
 // faces (beyond the support 2.6 dx) are checked, so that no stencil wraps around the quadratic's period break.
 template <int D>
 Shifted shiftOnce(const std::string& correction, const std::string& speed = "particle", double referenceVelocity = 0,
-                  bool atRest = false, const std::string& limiter = "none", bool jump = false) {
+                  Flow flow = Flow::Quadratic, const std::string& limiter = "none", bool jump = false, double rate = 0,
+                  double diffusionLimit = 0) {
   const int side = D == 2 ? 24 : 12;
   const Index n = D == 2 ? side * side : side * side * side;
   ParticleCloud<D> cloud(n);
@@ -57,7 +66,10 @@ Shifted shiftOnce(const std::string& correction, const std::string& speed = "par
   auto& u = cloud.vector("velocity");
   auto& p = cloud.scalar("pressure");
   for (Index k = 0; k < n; ++k) {
-    for (int a = 0; a < D; ++a) u(k, a) = atRest ? 0.0 : quadratic<D>(a, cloud.x(k));
+    const Vec<D> x = cloud.x(k);
+    for (int a = 0; a < D; ++a) u(k, a) = flow == Flow::Quadratic ? quadratic<D>(a, x) : 0.0;
+    if (flow == Flow::Shear) u(k, 0) = rate * (x[1] - 12);
+    if (flow == Flow::Rotation) u(k, 0) = -rate * (x[1] - 12), u(k, 1) = rate * (x[0] - 12);
     if (jump) u(k, 0) = cloud.x(k)[0] < 12 ? 0.0 : 1.0;
     p[k] = quadratic<D>(D, cloud.x(k));
   }
@@ -71,6 +83,7 @@ Shifted shiftOnce(const std::string& correction, const std::string& speed = "par
   s.parameters.set("shifting.maxShift", 0.3);
   s.parameters.set("shifting.speed", speed);
   s.parameters.set("shifting.limiter", limiter);
+  if (diffusionLimit > 0) s.parameters.set("shifting.diffusionLimit", diffusionLimit);
   StepScene<D> scene{s, false, {}, "ilu0", false};
   scene.registry = &staticRegistry();
   scene.referenceVelocity = referenceVelocity;
@@ -89,7 +102,7 @@ Shifted shiftOnce(const std::string& correction, const std::string& speed = "par
   StepState<D> st{s, solver, boundaries, cloud, info};
   st.n = cloud.size();
   st.h = 1.3;
-  st.dt = atRest ? 0.01 : 0.5;
+  st.dt = flow == Flow::AtRest ? 0.01 : 0.5;
   st.neighbours = buildNeighbourList<D>(cloud, s.domain, {s.kernel, st.h, s.backend, nullptr, 0});
   st.gradient = staticRegistry().make<D>("QUADRATIC_GRADIENT", OperatorKind::Gradient, {})->build(cloud, st.neighbours);
   for (int c = 0; c < D; ++c) st.pressureGradient[size_t(c)] = st.gradient.apply(c, p);
@@ -101,11 +114,14 @@ Shifted shiftOnce(const std::string& correction, const std::string& speed = "par
   module->run(st);
 
   Shifted out;
-  out.lowestU = 1e300, out.highestU = -1e300;
+  out.lowestU = out.leastPerGradient = 1e300, out.highestU = -1e300;
   for (Index k = 0; k < cloud.size(); ++k) {
     const Vec<D> x0 = start.row(k).transpose(), x = cloud.x(k), dr = x - x0;
     if ((x0.array() < 3.0).any() || (x0.array() > side - 3.0).any()) continue;
     out.largestShift = std::max(out.largestShift, dr.norm());
+    const double perGradient = dr.norm() / st.concentrationGradient.col(k).norm();
+    out.leastPerGradient = std::min(out.leastPerGradient, perGradient);
+    out.mostPerGradient = std::max(out.mostPerGradient, perGradient);
     out.lowestU = std::min(out.lowestU, u(k, 0)), out.highestU = std::max(out.highestU, u(k, 0));
     for (int f = 0; f <= D; ++f) { // the velocity components, then the pressure
       const double value = f < D ? u(k, f) : p[k];
@@ -142,25 +158,54 @@ TEST(ShiftingMove, LinearCorrectionMissesTheSecondOrderTerm) {
 
 TEST(ShiftingMove, ReferenceSpeedShiftsParticlesAtRest) {
   // |dr| = A h U_ref dt |grad C| = 2 * 1.3 * 10 * 0.01 * 0.3 = 0.078 at most (|grad C| <= 0.3 sqrt(2))
-  const Shifted reference = shiftOnce<2>("linear", "reference", 10.0, true);
+  const Shifted reference = shiftOnce<2>("linear", "reference", 10.0, Flow::AtRest);
   EXPECT_GT(reference.largestShift, 0.05);
   EXPECT_LT(reference.largestShift, 2 * 1.3 * 10 * 0.01 * 0.3 * std::sqrt(2.0) + 1e-12);
-  const Shifted own = shiftOnce<2>("linear", "particle", 10.0, true); // at rest, D = 0
+  const Shifted own = shiftOnce<2>("linear", "particle", 10.0, Flow::AtRest); // at rest, D = 0
   EXPECT_EQ(own.largestShift, 0.0);
-  EXPECT_THROW(shiftOnce<2>("linear", "reference", 0.0, true), UserError); // no reference velocity
+  EXPECT_THROW(shiftOnce<2>("linear", "reference", 0.0, Flow::AtRest), UserError); // no reference velocity
+}
+
+TEST(ShiftingMove, StrainSpeedFollowsTheStrainRateUpToTheDiffusionLimit) {
+  const double A = 2, h = 1.3, dt = 0.5; // shiftOnce's; the gradient is exact for the linear flows
+  // slow shear, rate 0.1: D dt / h^2 = A rate dt = 0.1 < 0.4, so |dr| / |grad C| = A h (h rate) dt everywhere
+  const Shifted slow = shiftOnce<2>("linear", "strain", 0, Flow::Shear, "none", false, 0.1);
+  EXPECT_NEAR(slow.leastPerGradient, A * h * h * 0.1 * dt, 1e-12);
+  EXPECT_NEAR(slow.mostPerGradient, A * h * h * 0.1 * dt, 1e-12);
+  // fast shear, rate 1.5: A rate dt = 1.5, capped at the diffusion limit, |dr| / |grad C| = limit h^2
+  for (const double limit : {0.4, 0.25}) {
+    const Shifted fast = shiftOnce<2>("linear", "strain", 0, Flow::Shear, "none", false, 1.5, limit);
+    EXPECT_NEAR(fast.leastPerGradient, limit * h * h, 1e-12);
+    EXPECT_NEAR(fast.mostPerGradient, limit * h * h, 1e-12);
+  }
+  // a rigid rotation does not strain: no shift, while the particle's own speed shifts it
+  EXPECT_LT(shiftOnce<2>("linear", "strain", 0, Flow::Rotation, "none", false, 0.1).largestShift, 1e-12);
+  EXPECT_GT(shiftOnce<2>("linear", "particle", 0, Flow::Rotation, "none", false, 0.1).largestShift, 0.01);
+}
+
+TEST(ShiftingMove, DiffusionLimitWithAnotherSpeedIsRefused) {
+  ParameterValues p = ParameterValues::defaults(kSolverSection);
+  p.set("shifting.diffusionLimit", 0.3);
+  p.setLocation("shifting.diffusionLimit", {"system/solver.yaml", 7, 3, "shifting.diffusionLimit"});
+  const std::vector<UserError> refused = checkParameterRules(p);
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_NE(std::string(refused[0].what()).find("applies to speed: strain"), std::string::npos);
+  EXPECT_EQ(refused[0].where().line, 7);
+  p.set("shifting.speed", std::string("strain")); // the control: accepted with the strain speed
+  EXPECT_TRUE(checkParameterRules(p).empty());
 }
 
 TEST(ShiftingMove, BoundedLimiterLeavesSmoothFieldsAndBoundsAJump) {
-  const Shifted free2 = shiftOnce<2>("linear"), bounded2 = shiftOnce<2>("linear", "particle", 0, false, "bounded");
+  const Shifted free2 = shiftOnce<2>("linear"), bounded2 = shiftOnce<2>("linear", "particle", 0, Flow::Quadratic, "bounded");
   EXPECT_EQ(free2.worstQuadratic, bounded2.worstQuadratic); // the bound does not act where u is smooth
   EXPECT_EQ(free2.highestU, bounded2.highestU);
-  const Shifted free3 = shiftOnce<3>("quadratic"), bounded3 = shiftOnce<3>("quadratic", "particle", 0, false, "bounded");
+  const Shifted free3 = shiftOnce<3>("quadratic"), bounded3 = shiftOnce<3>("quadratic", "particle", 0, Flow::Quadratic, "bounded");
   EXPECT_EQ(free3.worstQuadratic, bounded3.worstQuadratic);
   // a unit step in u_x: the unbounded correction overshoots on both sides, the bounded one stays in [0, 1]
-  const Shifted jump = shiftOnce<2>("linear", "particle", 0, false, "none", true);
+  const Shifted jump = shiftOnce<2>("linear", "particle", 0, Flow::Quadratic, "none", true);
   EXPECT_GT(jump.highestU, 1.05);
   EXPECT_LT(jump.lowestU, -0.05);
-  const Shifted limited = shiftOnce<2>("linear", "particle", 0, false, "bounded", true);
+  const Shifted limited = shiftOnce<2>("linear", "particle", 0, Flow::Quadratic, "bounded", true);
   EXPECT_LE(limited.highestU, 1.0);
   EXPECT_GE(limited.lowestU, 0.0);
   EXPECT_GT(limited.largestShift, 0.1); // the particles did move

@@ -66,7 +66,10 @@ ParameterValues readParameters(const YAML::Node& document, const std::string& se
       const auto v = valueOf(n, p.type);
       if (v && p.problem(*v).empty()) {
         values.set(g->path(p.name), *v);
-        values.setLocation(g->path(p.name), {file, n.Mark().line + 1, n.Mark().column + 1, g->path(p.name)});
+        // a default the schema filled in has no place in the file (its mark is 0:0, where no value can stand)
+        const bool fromFile = n.Mark().line > 0 || n.Mark().column > 0;
+        values.setLocation(g->path(p.name), {file, fromFile ? n.Mark().line + 1 : 0, fromFile ? n.Mark().column + 1 : 0,
+                                             g->path(p.name)});
       }
     }
   }

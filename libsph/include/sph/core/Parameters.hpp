@@ -101,6 +101,8 @@ public:
     const auto it = where_.find(path);
     return it != where_.end() ? it->second : ErrorLocation{"", 0, 0, path};
   }
+  // Whether the value was written in the case (a place in its file), rather than left at its default.
+  bool given(const std::string& path) const { return location(path).line > 0; }
   const std::string& section() const { return section_; }
 
 private:

@@ -32,10 +32,16 @@ SPH_PARAMETERS(kSolverSection,
                    .number("R", 0.2, "tensile-instability term R (w/W(dx))^n", ParameterRange().atLeast(0))
                    .number("n", 4.0, "exponent of the tensile-instability term", ParameterRange().greaterThan(0))
                    .number("maxShift", 0.1, "largest shift per step, in units of dx", ParameterRange().greaterThan(0))
-                   .choice("speed", "particle", {"particle", "reference"},
-                           "the speed in D = A h |u| dt: the particle's own (Skillen et al. 2013) or referenceVelocity "
+                   .choice("speed", "particle", {"particle", "reference", "strain"},
+                           "the speed in D = A h |u| dt: the particle's own (Skillen et al. 2013), referenceVelocity "
                            "(U_ref, as in the delta+-SPH shift of Sun et al. 2017), which also shifts slow particles, "
-                           "e.g. those at a corner's stagnation point")
+                           "e.g. those at a corner's stagnation point, or strain, h |S| (|S| = sqrt(2 S:S), the strain "
+                           "rate that pulls neighbours apart), so that the shift's rate D / h^2 = A |S| follows the "
+                           "rate at which the flow disorders the particles, up to diffusionLimit")
+                   .number("diffusionLimit", 0.4,
+                           "speed: strain only: the largest diffusion number D dt / h^2 of the shift's explicit step "
+                           "(at a lid corner |S| is singular); above about 0.4 the shift itself disorders the particles",
+                           ParameterRange().greaterThan(0))
                    .choice("correction", "linear", {"linear", "quadratic"},
                            "Taylor correction of the shifted particle's velocity and pressure: linear, dr . grad, or "
                            "quadratic, dr . grad + 1/2 dr . H dr with the Hessian of FULL_INVERSE2_HESSIAN (exact for "
@@ -44,6 +50,16 @@ SPH_PARAMETERS(kSolverSection,
                            "bound on the corrected velocity: none, or bounded, each component within the range of the "
                            "particle's own value, its fluid neighbours' and its wall neighbours' surface velocities "
                            "(Barth & Jespersen 1989; for lid corners, where grad u is singular)"));
+
+namespace {
+// diffusionLimit caps the strain speed; with the other speeds it would be ignored (their diffusion number is A cfl)
+std::optional<UserError> diffusionLimitProblem(const ParameterValues& p) {
+  if (p.choice("shifting.speed") == "strain" || !p.given("shifting.diffusionLimit")) return std::nullopt;
+  return UserError(p.location("shifting.diffusionLimit"), "applies to speed: strain only",
+                   "remove it, or set shifting.speed: strain (with the particle's speed the diffusion number is A cfl)");
+}
+} // namespace
+SPH_PARAMETER_RULE(kSolverSection, diffusionLimitProblem);
 
 // The quadratic correction's Hessian model: every second derivative of FULL_INVERSE2's Taylor system.
 constexpr const char* kHessianModel = "FULL_INVERSE2_HESSIAN";
@@ -92,13 +108,16 @@ private:
 
 template <int D> class ShiftingMove : public StepModule<D> {
 public:
-  ShiftingMove(double A, double maxShift, bool quadratic, double referenceSpeed, bool bounded)
-      : A_(A), maxShift_(maxShift), quadratic_(quadratic), referenceSpeed_(referenceSpeed), bounded_(bounded) {}
+  // diffusionLimit > 0: the strain speed h |S|, capped so that D dt / h^2 <= diffusionLimit
+  ShiftingMove(double A, double maxShift, bool quadratic, double referenceSpeed, double diffusionLimit, bool bounded)
+      : A_(A), maxShift_(maxShift), quadratic_(quadratic), referenceSpeed_(referenceSpeed), diffusionLimit_(diffusionLimit),
+        bounded_(bounded) {}
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
     const ParameterValues& p = scene.settings.parameters;
     if (!p.flag("shifting.enabled")) return nullptr;
+    const std::string speed = p.choice("shifting.speed");
     double referenceSpeed = 0; // 0: the particle's own speed
-    if (p.choice("shifting.speed") == "reference") {
+    if (speed == "reference") {
       if (!(scene.referenceVelocity > 0))
         throw UserError(p.location("shifting.speed"), "shifting.speed: reference needs a reference velocity",
                         "set referenceVelocity in system/solver.yaml, or give the scene a moving wall");
@@ -106,10 +125,13 @@ public:
     }
     return std::make_unique<ShiftingMove>(p.number("shifting.A"), p.number("shifting.maxShift"),
                                           p.choice("shifting.correction") == "quadratic", referenceSpeed,
+                                          speed == "strain" ? p.number("shifting.diffusionLimit") : 0.0,
                                           p.choice("shifting.limiter") == "bounded");
   }
   std::string describe() const override {
-    return "shifting(Fickian, A=" + formatNumber(A_) + (referenceSpeed_ > 0 ? ", U_ref " + formatNumber(referenceSpeed_) : "") +
+    const std::string speed = diffusionLimit_ > 0 ? ", h |S|, D dt / h^2 <= " + formatNumber(diffusionLimit_)
+                              : referenceSpeed_ > 0 ? ", U_ref " + formatNumber(referenceSpeed_) : "";
+    return "shifting(Fickian, A=" + formatNumber(A_) + speed +
            (quadratic_ ? ", quadratic correction" : "") + (bounded_ ? ", bounded" : "") + ")";
   }
   void run(StepState<D>& st) override {
@@ -127,7 +149,17 @@ public:
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       if (!fluid[size_t(i)]) continue;
-      const double speed = referenceSpeed_ > 0 ? referenceSpeed_ : u.row(i).norm();
+      double speed = u.row(i).norm();
+      if (diffusionLimit_ > 0) { // D dt / h^2 = A speed dt / h
+        double twiceSS = 0; // 2 S:S, S = (grad u + grad u^T) / 2
+        for (int a = 0; a < D; ++a)
+          for (int c = 0; c < D; ++c) {
+            const double S = 0.5 * (gu[size_t(a * D + c)][i] + gu[size_t(c * D + a)][i]);
+            twiceSS += 2 * S * S;
+          }
+        speed = std::min(st.h * std::sqrt(twiceSS), diffusionLimit_ * st.h / (A_ * st.dt));
+      } else if (referenceSpeed_ > 0)
+        speed = referenceSpeed_;
       Vec<D> dr = -A_ * st.h * speed * st.dt * st.concentrationGradient.col(i);
       if (st.surface.nearSurface(i)) { // along the free surface only (Lind et al. 2012); spray not at all
         const Vec<D> nrm = st.surface.normal.col(i);
@@ -192,7 +224,7 @@ public:
 private:
   double A_, maxShift_;
   bool quadratic_;
-  double referenceSpeed_;
+  double referenceSpeed_, diffusionLimit_;
   bool bounded_;
 };
 
