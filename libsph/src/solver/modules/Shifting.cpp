@@ -46,6 +46,12 @@ SPH_PARAMETERS(kSolverSection,
                            "Taylor correction of the shifted particle's velocity and pressure: linear, dr . grad, or "
                            "quadratic, dr . grad + 1/2 dr . H dr with the Hessian of FULL_INVERSE2_HESSIAN (exact for "
                            "quadratic fields; one more stencil per step)")
+                   .integer("substeps", 1,
+                            "explicit shift steps per time step, each with dt / substeps and maxShift / substeps, the "
+                            "concentration gradient recomputed at the shifted positions over the step's pairs: the "
+                            "shift per unit time A stays while the diffusion number per substep, A cfl / substeps, "
+                            "stays below about 0.4 at a larger cfl (one rank only)",
+                            ParameterRange().atLeast(1))
                    .choice("limiter", "none", {"none", "bounded"},
                            "bound on the corrected velocity: none, or bounded, each component within the range of the "
                            "particle's own value, its fluid neighbours' and its wall neighbours' surface velocities "
@@ -64,6 +70,29 @@ SPH_PARAMETER_RULE(kSolverSection, diffusionLimitProblem);
 // The quadratic correction's Hessian model: every second derivative of FULL_INVERSE2's Taylor system.
 constexpr const char* kHessianModel = "FULL_INVERSE2_HESSIAN";
 
+// grad C_i = sum_j V_j [1 + R (w_ij / W(dx))^n] grad w_ij over the pairs of nl, for the fluid rows (0 elsewhere).
+template <int D>
+void concentrationGradient(const NeighbourList<D>& nl, const Eigen::VectorXd& volume, const std::vector<char>& fluid, double R,
+                           double n, double Wdx, Eigen::Matrix<double, D, Eigen::Dynamic>& g) {
+  g = Eigen::Matrix<double, D, Eigen::Dynamic>::Zero(D, nl.size());
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < nl.size(); ++i) {
+    if (!fluid[size_t(i)]) continue;
+    Vec<D> gC = Vec<D>::Zero();
+    for (Index q = nl.begin(i); q < nl.end(i); ++q) {
+      const double ratio = nl.w[q] / Wdx;
+      const double rn = n == 4.0 ? (ratio * ratio) * (ratio * ratio) : std::pow(ratio, n);
+      gC += volume[nl.neighbour[size_t(q)]] * (1.0 + R * rn) * nl.gradW(q);
+    }
+    g.col(i) = gC;
+  }
+}
+
+// W(dx), the tensile term's reference value.
+template <int D> double kernelAtSpacing(const IsphSettings<D>& s, double h) {
+  return withKernel(s.kernel, [&](auto tag) { return KernelEval<decltype(tag), D>(h).W(s.dx); });
+}
+
 template <int D> class ShiftingConcentration : public StepModule<D> {
 public:
   ShiftingConcentration(double R, double n, std::unique_ptr<Operator<D>> hessian) : R_(R), n_(n), hessian_(std::move(hessian)) {}
@@ -81,23 +110,9 @@ public:
     return hessian_ ? "shifting(concentration gradient, " + std::string(kHessianModel) + ")" : "shifting(concentration gradient)";
   }
   void run(StepState<D>& st) override {
-    const auto& s = st.settings;
     const auto& nl = st.neighbours;
-    const auto& fluid = st.solver.fluid;
-    const double Wdx = withKernel(s.kernel, [&](auto tag) { return KernelEval<decltype(tag), D>(nl.h).W(s.dx); });
-    auto& g = st.concentrationGradient;
-    g = Eigen::Matrix<double, D, Eigen::Dynamic>::Zero(D, nl.size());
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < nl.size(); ++i) {
-      if (!fluid[size_t(i)]) continue;
-      Vec<D> gC = Vec<D>::Zero();
-      for (Index q = nl.begin(i); q < nl.end(i); ++q) {
-        const double ratio = nl.w[q] / Wdx;
-        const double rn = n_ == 4.0 ? (ratio * ratio) * (ratio * ratio) : std::pow(ratio, n_);
-        gC += st.cloud.volume[nl.neighbour[size_t(q)]] * (1.0 + R_ * rn) * nl.gradW(q);
-      }
-      g.col(i) = gC;
-    }
+    concentrationGradient<D>(nl, st.cloud.volume, st.solver.fluid, R_, n_, kernelAtSpacing(st.settings, nl.h),
+                             st.concentrationGradient);
     if (hessian_) st.shiftingHessian = hessian_->build(st.cloud, nl); // the quadratic correction's, at the same geometry
   }
 
@@ -109,9 +124,16 @@ private:
 template <int D> class ShiftingMove : public StepModule<D> {
 public:
   // diffusionLimit > 0: the strain speed h |S|, capped so that D dt / h^2 <= diffusionLimit
-  ShiftingMove(double A, double maxShift, bool quadratic, double referenceSpeed, double diffusionLimit, bool bounded)
-      : A_(A), maxShift_(maxShift), quadratic_(quadratic), referenceSpeed_(referenceSpeed), diffusionLimit_(diffusionLimit),
-        bounded_(bounded) {}
+  struct Settings {
+    double A, maxShift;
+    bool quadratic;
+    double referenceSpeed; // 0: the particle's own speed
+    double diffusionLimit; // > 0: the strain speed h |S|, capped so that D dt / h^2 <= diffusionLimit
+    bool bounded;
+    int substeps;
+    double R, n; // the concentration gradient's tensile term, for the substeps after the first
+  };
+  explicit ShiftingMove(Settings c) : c_(c) {}
   static std::unique_ptr<StepModule<D>> create(const StepScene<D>& scene) {
     const ParameterValues& p = scene.settings.parameters;
     if (!p.flag("shifting.enabled")) return nullptr;
@@ -123,16 +145,22 @@ public:
                         "set referenceVelocity in system/solver.yaml, or give the scene a moving wall");
       referenceSpeed = scene.referenceVelocity;
     }
-    return std::make_unique<ShiftingMove>(p.number("shifting.A"), p.number("shifting.maxShift"),
-                                          p.choice("shifting.correction") == "quadratic", referenceSpeed,
-                                          speed == "strain" ? p.number("shifting.diffusionLimit") : 0.0,
-                                          p.choice("shifting.limiter") == "bounded");
+    const int substeps = int(p.integer("shifting.substeps"));
+    if (substeps > 1 && scene.ranks > 1)
+      throw UserError(p.location("shifting.substeps"), "shifting.substeps > 1 runs on one rank only",
+                      "the substeps' gradient would see the other ranks' particles before their shift; run on one rank "
+                      "(threads) or set substeps: 1");
+    return std::make_unique<ShiftingMove>(Settings{p.number("shifting.A"), p.number("shifting.maxShift"),
+                                                   p.choice("shifting.correction") == "quadratic", referenceSpeed,
+                                                   speed == "strain" ? p.number("shifting.diffusionLimit") : 0.0,
+                                                   p.choice("shifting.limiter") == "bounded", substeps,
+                                                   p.number("shifting.R"), p.number("shifting.n")});
   }
   std::string describe() const override {
-    const std::string speed = diffusionLimit_ > 0 ? ", h |S|, D dt / h^2 <= " + formatNumber(diffusionLimit_)
-                              : referenceSpeed_ > 0 ? ", U_ref " + formatNumber(referenceSpeed_) : "";
-    return "shifting(Fickian, A=" + formatNumber(A_) + speed +
-           (quadratic_ ? ", quadratic correction" : "") + (bounded_ ? ", bounded" : "") + ")";
+    const std::string speed = c_.diffusionLimit > 0 ? ", h |S|, D dt / h^2 <= " + formatNumber(c_.diffusionLimit)
+                              : c_.referenceSpeed > 0 ? ", U_ref " + formatNumber(c_.referenceSpeed) : "";
+    return "shifting(Fickian, A=" + formatNumber(c_.A) + speed + (c_.substeps > 1 ? ", " + std::to_string(c_.substeps) + " substeps" : "") +
+           (c_.quadratic ? ", quadratic correction" : "") + (c_.bounded ? ", bounded" : "") + ")";
   }
   void run(StepState<D>& st) override {
     const auto& s = st.settings;
@@ -146,34 +174,57 @@ public:
     std::vector<Eigen::VectorXd> gu(size_t(D * D));
     for (int a = 0; a < D; ++a)
       for (int c = 0; c < D; ++c) gu[size_t(a * D + c)] = st.gradient.apply(c, u.col(a)); // d u_a / d x_c
+    // The speed in D = A h speed dt, per particle, from the step's velocity.
+    const double dt = st.dt / c_.substeps, lim = c_.maxShift * s.dx / c_.substeps; // per substep
+    Eigen::VectorXd speed(n);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       if (!fluid[size_t(i)]) continue;
-      double speed = u.row(i).norm();
-      if (diffusionLimit_ > 0) { // D dt / h^2 = A speed dt / h
+      speed[i] = u.row(i).norm();
+      if (c_.diffusionLimit > 0) { // D dt / h^2 = A speed dt / h
         double twiceSS = 0; // 2 S:S, S = (grad u + grad u^T) / 2
         for (int a = 0; a < D; ++a)
           for (int c = 0; c < D; ++c) {
             const double S = 0.5 * (gu[size_t(a * D + c)][i] + gu[size_t(c * D + a)][i]);
             twiceSS += 2 * S * S;
           }
-        speed = std::min(st.h * std::sqrt(twiceSS), diffusionLimit_ * st.h / (A_ * st.dt));
-      } else if (referenceSpeed_ > 0)
-        speed = referenceSpeed_;
-      Vec<D> dr = -A_ * st.h * speed * st.dt * st.concentrationGradient.col(i);
-      if (st.surface.nearSurface(i)) { // along the free surface only (Lind et al. 2012); spray not at all
-        const Vec<D> nrm = st.surface.normal.col(i);
-        dr = st.surface.layer[size_t(i)] == SurfaceLayer::Isolated ? Vec<D>::Zero() : Vec<D>(dr - dr.dot(nrm) * nrm);
-      }
-      const double lim = maxShift_ * s.dx, len = dr.norm();
-      if (len > lim) dr *= lim / len;
-      shift.row(i) = dr.transpose();
+        speed[i] = std::min(st.h * std::sqrt(twiceSS), c_.diffusionLimit * st.h / (c_.A * dt));
+      } else if (c_.referenceSpeed > 0)
+        speed[i] = c_.referenceSpeed;
     }
+    // The shift, in substeps: each from the concentration gradient at the positions the earlier ones reached, over
+    // the step's pairs (a pair that enters the support within the step is left out, one that leaves it has w = 0).
+    const Eigen::MatrixXd start = c_.substeps > 1 ? Eigen::MatrixXd(X.position) : Eigen::MatrixXd();
+    Eigen::Matrix<double, D, Eigen::Dynamic> movedGradient;
+    for (int k = 0; k < c_.substeps; ++k) {
+      const Eigen::Matrix<double, D, Eigen::Dynamic>* gC = &st.concentrationGradient;
+      if (k > 0) {
+        X.position = start + shift;
+        const auto& nl = st.neighbours;
+        const NeighbourList<D> moved = filterNeighbourList<D>(PairPattern{nl.offset, nl.neighbour, nl.searchedRows}, X, s.domain,
+                                                              {s.kernel, nl.h, s.backend, nullptr, nl.pairCount()});
+        concentrationGradient<D>(moved, X.volume, fluid, c_.R, c_.n, kernelAtSpacing(s, nl.h), movedGradient);
+        gC = &movedGradient;
+      }
+#pragma omp parallel for schedule(static)
+      for (Index i = 0; i < n; ++i) {
+        if (!fluid[size_t(i)]) continue;
+        Vec<D> dr = -c_.A * st.h * speed[i] * dt * gC->col(i);
+        if (st.surface.nearSurface(i)) { // along the free surface only (Lind et al. 2012); spray not at all
+          const Vec<D> nrm = st.surface.normal.col(i);
+          dr = st.surface.layer[size_t(i)] == SurfaceLayer::Isolated ? Vec<D>::Zero() : Vec<D>(dr - dr.dot(nrm) * nrm);
+        }
+        const double len = dr.norm();
+        if (len > lim) dr *= lim / len;
+        shift.row(i) += dr.transpose();
+      }
+    }
+    if (c_.substeps > 1) X.position = start; // moved by the whole shift below
     // Second derivatives (quadratic correction): hu[a][m] = H_m of u_a, hp[m] of p, m over dxx, dyy, (dzz,) dxy, ...
     constexpr int kH = D * (D + 1) / 2;
     std::vector<std::array<Eigen::VectorXd, kH>> hu;
     std::array<Eigen::VectorXd, kH> hp;
-    if (quadratic_) {
+    if (c_.quadratic) {
       const Stencil& H = st.shiftingHessian;
       hu.resize(D);
       for (int m = 0; m < kH; ++m) {
@@ -192,7 +243,7 @@ public:
     // limiter: bounded. The data around each particle: the velocity before the correction at fluid particles,
     // the surface velocity U(b) of each wall model's particles.
     typename ParticleCloud<D>::VectorField data;
-    if (bounded_) {
+    if (c_.bounded) {
       data = u;
       for (const auto& wp : st.solver.wallPoints)
         for (size_t k = 0; k < wp.size(); ++k) data.row(wp.particle[k]) = wp.velocity[k].transpose();
@@ -203,7 +254,7 @@ public:
       if (!fluid[size_t(i)]) continue;
       const Vec<D> dr = shift.row(i).transpose();
       Vec<D> lo = Vec<D>::Zero(), hi = Vec<D>::Zero();
-      if (bounded_) {
+      if (c_.bounded) {
         lo = hi = data.row(i).transpose();
         for (Index q = pattern.begin(i); q < pattern.end(i); ++q) {
           const Vec<D> v = data.row(pattern.neighbour(q)).transpose();
@@ -212,20 +263,17 @@ public:
       }
       for (int a = 0; a < D; ++a) {
         for (int c = 0; c < D; ++c) u(i, a) += dr[c] * gu[size_t(a * D + c)][i];
-        if (quadratic_) u(i, a) += quadratic(dr, hu[size_t(a)], i);
-        if (bounded_) u(i, a) = std::clamp(u(i, a), lo[a], hi[a]);
+        if (c_.quadratic) u(i, a) += quadratic(dr, hu[size_t(a)], i);
+        if (c_.bounded) u(i, a) = std::clamp(u(i, a), lo[a], hi[a]);
       }
       for (int c = 0; c < D; ++c) p[i] += dr[c] * st.pressureGradient[size_t(c)][i];
-      if (quadratic_) p[i] += quadratic(dr, hp, i);
+      if (c_.quadratic) p[i] += quadratic(dr, hp, i);
       X.position.row(i) += dr.transpose();
     }
   }
 
 private:
-  double A_, maxShift_;
-  bool quadratic_;
-  double referenceSpeed_, diffusionLimit_;
-  bool bounded_;
+  Settings c_;
 };
 
 SPH_STEP_MODULE(ShiftingConcentration, "shiftingGradient", 250,
