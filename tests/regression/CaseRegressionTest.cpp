@@ -116,6 +116,44 @@ TEST(Regression, TaylorGreenDecayRateWithinOnePercent) {
   EXPECT_LT(std::abs(decayRateExcess(dir, 0.01)), 0.01);
 }
 
+// energyBudget: the Taylor-Green vortex (the shipped case's schemes, to t = 0.2) at dx = 0.04 and 0.02. Its
+// columns account for each step's kinetic-energy change (to the log's six digits); without the shift's column
+// they miss it by 100 times more (the control). In a periodic flow the viscous term's loss is the viscous dissipation,
+// -integral u . lap u = integral 2 S:S, and the two estimates (the viscous Laplacian's loss against 2 rho nu S:S from
+// the gradient stencil) converge: measured excess 9.8 % and 3.2 %, order 1.61 (0.01: 1.1 %).
+TEST(Regression, TaylorGreenEnergyBudgetAccountsForTheStepAndItsViscousLoss) {
+  std::map<std::string, double> excess;
+  for (const std::string dx : {"0.04", "0.02"}) {
+    test::CaseOverrides o = coarseTaylorGreen("0.2");
+    o["constant/geometry.yaml"]["spacing"] = "spacing: " + dx;
+    o["system/solver.yaml"]["referenceVelocity"] = "referenceVelocity: 1\nenergyBudget: true"; // (overrides replace lines)
+    const auto dir = test::caseCopy("taylorGreen", "regression/taylorGreen_energyBudget_dx" + dx, o);
+    runCase(dir);
+    const test::CsvTable log = test::readCsvTable(dir / "postProcessing/log.csv");
+    const auto ke = log.column("kinetic_energy"), viscous = log.column("energy_viscosity"),
+               dissipated = log.column("viscous_dissipation"), shifting = log.column("energy_shifting");
+    ASSERT_TRUE(log.has("energy_projection") && log.has("energy_shifting") && log.has("viscous_dissipation"));
+    double loss = 0, dissipation = 0, worst = 0, worstWithoutShift = 0;
+    for (size_t r = 1; r < log.rows.size(); ++r) {
+      double sum = 0;
+      for (size_t k = 0; k < log.names.size(); ++k)
+        if (log.names[k].rfind("energy_", 0) == 0) sum += log.rows[r][k];
+      const double change = ke[r] - ke[r - 1];
+      worst = std::max(worst, std::abs(sum - change) / ke[r - 1]);
+      worstWithoutShift = std::max(worstWithoutShift, std::abs(sum - shifting[r] - change) / ke[r - 1]);
+      if (r > 1) loss -= viscous[r], dissipation += dissipated[r]; // (the first step projects u^0 itself)
+    }
+    // two kinetic energies to six digits, each within 5e-6 of its value; measured 4.5e-6 and 4.0e-6, and without
+    // the shift's column 3.7e-3 and 1.1e-3
+    EXPECT_LT(worst, 1e-5) << dx;
+    EXPECT_GT(worstWithoutShift, 1e-4) << dx;
+    excess[dx] = loss / dissipation - 1;
+    std::cout << "dx " << dx << ": viscous loss / dissipation - 1 = " << excess[dx] << "\n";
+  }
+  EXPECT_GT(excess["0.04"], 0.0);
+  EXPECT_GT(std::log2(excess["0.04"] / excess["0.02"]), 1.3);
+}
+
 // Taylor-Green at Re = 1000 on 50 x 50 particles (h = 1.2 dx) to t = 0.5: the classical projection (theta = 1) damps the
 // vortices by about (dt/2) |grad p|^2 per unit time; theta = 0.55 takes most of that away (docs/results/
 // stability.md, 11). Measured: excess decay 62.3 % at theta 1 and 12.5 % at theta 0.55 (20.9 % at h = 1.3 dx).

@@ -291,7 +291,12 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
       steplog << "step,time,dt,kinetic_energy,max_speed,ppe_iterations,ppe_residual,ill_conditioned_rows,wall_reflections,seconds"
               << (freeSurface ? ",fluid_volume" : "") << (densityRelaxation ? ",density_error" : "")
               << (positiveLaplacian ? ",positive_laplacian_rows" : "") << (limitedTies ? ",limited_wall_ties" : "")
-              << (collisions ? ",colliding_particles" : "") << "\n";
+              << (collisions ? ",colliding_particles" : "");
+      if (solver.energyBudget()) {
+        for (const auto& name : solver.moduleNames()) steplog << ",energy_" << name;
+        steplog << ",viscous_dissipation";
+      }
+      steplog << "\n";
     }
   }
 
@@ -403,6 +408,8 @@ template <int D> void run(const Case& c, const Registry& reg, const RunOptions& 
     if (positiveLaplacian) steplog << ',' << info.positiveLaplacianRows;
     if (limitedTies) steplog << ',' << info.limitedWallTies;
     if (collisions) steplog << ',' << info.collidingParticles;
+    for (const double e : info.energyChange) steplog << ',' << e;
+    if (info.viscousDissipation >= 0) steplog << ',' << info.viscousDissipation;
     steplog << '\n';
     if (const auto& pm = info.projectionMonitor; pm.measured && root) {
       if (!monitorLog.is_open()) {

@@ -74,12 +74,52 @@ SPH_PARAMETERS(kSolverSection,
                    .flag("reorderParticles", true,
                          "work in cell order (memory locality, banded PPE); output stays in the original order")
                    .number("referenceVelocity", 0.0, "velocity scale for dt before the flow develops (0: from the walls)",
-                           ParameterRange().atLeast(0)));
+                           ParameterRange().atLeast(0))
+                   .flag("energyBudget", false,
+                         "log the fluid's kinetic-energy change in each step module and the viscous dissipation "
+                         "2 rho nu S:S dV dt (S from the step's gradient stencil) as columns of postProcessing/log.csv: "
+                         "where a scheme loses energy that the physics does not"));
 
 template <int D> struct IsphSolver<D>::Impl {
   SolverState<D> state;
   std::vector<std::pair<std::string, std::unique_ptr<StepModule<D>>>> modules; // (timing name, module), in step order
+  bool energyBudget = false;
 };
+
+namespace {
+// The kinetic energy of the own fluid particles, in the step's (cell) order, summed over the ranks: of the
+// predicted velocity u* from the first predictor term until the projection, else of the velocity.
+template <int D> double fluidKineticEnergy(const StepState<D>& st, bool projected) {
+  const auto& u = st.predicted && !projected ? *st.predicted : st.cloud.vector("velocity");
+  double ke = 0;
+#pragma omp parallel for schedule(static) reduction(+ : ke)
+  for (Index i = 0; i < st.n; ++i)
+    if (st.solver.fluid[size_t(i)] && st.solver.owns(i)) ke += st.cloud.volume[i] * u.row(i).squaredNorm();
+  return st.solver.ranks().sum(0.5 * st.settings.density * ke);
+}
+
+// The rate of viscous dissipation, sum_i V_i 2 rho nu S_i:S_i, S = (grad u + grad u^T) / 2 from the step's gradient
+// stencil (the walls' extended velocities in the near-wall rows).
+template <int D> double viscousDissipation(const StepState<D>& st) {
+  const auto& u = st.cloud.vector("velocity");
+  std::vector<Eigen::VectorXd> g(size_t(D * D));
+  for (int a = 0; a < D; ++a)
+    for (int c = 0; c < D; ++c) g[size_t(a * D + c)] = st.gradient.apply(c, u.col(a));
+  double sum = 0;
+#pragma omp parallel for schedule(static) reduction(+ : sum)
+  for (Index i = 0; i < st.n; ++i) {
+    if (!st.solver.fluid[size_t(i)] || !st.solver.owns(i)) continue;
+    double ss = 0;
+    for (int a = 0; a < D; ++a)
+      for (int c = 0; c < D; ++c) {
+        const double S = 0.5 * (g[size_t(a * D + c)][i] + g[size_t(c * D + a)][i]);
+        ss += S * S;
+      }
+    sum += st.cloud.volume[i] * 2 * ss;
+  }
+  return st.solver.ranks().sum(st.settings.density * st.settings.viscosity * sum);
+}
+} // namespace
 
 template <int D>
 IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<D>& cloud, Boundaries<D> boundaries,
@@ -119,6 +159,7 @@ IsphSolver<D>::IsphSolver(const Registry& reg, IsphSettings<D> s, ParticleCloud<
   viscousNumber_ = pv.number("viscousNumber");
   reorderParticles_ = pv.flag("reorderParticles");
   referenceVelocity_ = pv.number("referenceVelocity") > 0 ? pv.number("referenceVelocity") : wallSpeed;
+  impl_->energyBudget = pv.flag("energyBudget");
   cloud_.vector("velocity");
   cloud_.scalar("pressure");
   if (pv.flag("shifting.enabled")) cloud_.vector("shift");
@@ -159,6 +200,14 @@ template <int D> std::vector<std::string> IsphSolver<D>::activeModules() const {
   for (const auto& [name, module] : impl_->modules) m.push_back(module->describe());
   return m;
 }
+
+template <int D> std::vector<std::string> IsphSolver<D>::moduleNames() const {
+  std::vector<std::string> m;
+  for (const auto& [name, module] : impl_->modules) m.push_back(name);
+  return m;
+}
+
+template <int D> bool IsphSolver<D>::energyBudget() const { return impl_->energyBudget; }
 
 template <int D> bool IsphSolver<D>::runs(const std::string& module) const {
   return std::any_of(impl_->modules.begin(), impl_->modules.end(), [&](const auto& m) { return m.first == module; });
@@ -213,10 +262,20 @@ template <int D> StepInfo IsphSolver<D>::step() {
   st.dt = dt;
   st.stepsBefore = step_;
   info.timings.add("other", since(t));
+  const bool budget = impl_->energyBudget;
+  bool projected = false;
+  double ke = budget ? fluidKineticEnergy(st, projected) : 0;
   for (auto& [name, module] : impl_->modules) {
+    if (budget && name == "viscosity") info.viscousDissipation = viscousDissipation(st) * dt;
     st.mark = clk::now();
     module->run(st);
     st.split(name);
+    if (budget) { // (outside the module's time)
+      projected = projected || name == "projection";
+      const double after = fluidKineticEnergy(st, projected);
+      info.energyChange.push_back(after - ke);
+      ke = after;
+    }
   }
   t = clk::now();
 

@@ -60,6 +60,8 @@ public:
   const std::vector<char>& isFluid() const { return isFluid_; } // the case's order
   std::vector<std::string> activeModules() const { return solver_->activeModules(); }
   bool runs(const std::string& module) const { return solver_->runs(module); }
+  std::vector<std::string> moduleNames() const { return solver_->moduleNames(); }
+  bool energyBudget() const { return solver_->energyBudget(); }
   bool usesGmres() const { return solver_->usesGmres(); }
   std::vector<std::string> ppeLaplacianRowModels() const { return solver_->ppeLaplacianRowModels(); }
   double referenceVelocity() const { return solver_->referenceVelocity(); } // (over all ranks)

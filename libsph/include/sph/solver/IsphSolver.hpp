@@ -130,6 +130,10 @@ struct StepInfo {
   Index limitedWallTies = 0;          // wall mirror points whose weights met the Lebesgue limit (Walls.cpp)
   Index positiveLaplacianRows = 0;    // PPE Laplacian rows blended with a positive model's (PositiveLaplacian.cpp)
   Index collidingParticles = 0;       // particles in a surface collision (SurfaceCollision.cpp)
+  // energyBudget: the fluid's kinetic-energy change in each module (IsphSolver::moduleNames' order), and the
+  // energy the viscous stresses dissipate in the step, dt sum_i V_i 2 rho nu S_i:S_i (-1: not measured)
+  std::vector<double> energyChange;
+  double viscousDissipation = -1;
   struct {
     bool measured = false;            // this step ran the projection monitor (ppe.monitorInterval)
     double multiplier = 0, mu = 0;    // lambda of I - M / theta of largest modulus, and mu = theta (1 - lambda)
@@ -162,6 +166,8 @@ public:
   // The modules the step runs, in order, as the log shows them: "neighbours", "viscosity(FULL_INVERSE2)", ...
   std::vector<std::string> activeModules() const;
   bool runs(const std::string& module) const; // the step includes the module registered under this name
+  std::vector<std::string> moduleNames() const; // the modules' timing names, in step order
+  bool energyBudget() const;                    // StepInfo::energyChange and viscousDissipation are measured
   // The ways the PPE Laplacian builds a row, as kLaplacianModelField numbers them (empty: one way).
   std::vector<std::string> ppeLaplacianRowModels() const;
   double kineticEnergy() const;
