@@ -9,7 +9,7 @@
 //    rate), capped at diffusionLimit h^2 in a fast one, and nothing in a rigid rotation (S = 0), which the
 //    particle's own speed (the negative control) does shift; diffusionLimit with another speed is refused;
 //  - substeps: an explicit shift at diffusion number 1.2 overshoots and disorders the particles (the negative
-//    control), the same shift in four substeps orders them;
+//    control), the same shift in four substeps orders them; substeps on several ranks are refused;
 //  - limiter: bounded leaves the smooth fields' corrected values as they are, bit for bit, and keeps a velocity
 //    with a jump (a unit step across x = 12, where grad u is O(1/dx)) within [0, 1], which the unbounded
 //    correction (the negative control) overshoots.
@@ -238,6 +238,20 @@ TEST(ShiftingMove, SubstepsKeepAnExplicitShiftBeyondItsLimitFromOvershooting) {
   EXPECT_GT(beyond.gradientAfter, beyond.gradientBefore);
   // in four substeps of 0.3, each from the gradient where the last one left the particles, they are ordered
   EXPECT_LT(beyond4.gradientAfter, 0.3 * beyond4.gradientBefore);
+}
+
+TEST(ShiftingMove, SubstepsOnSeveralRanksAreRefused) {
+  IsphSettings<2> s;
+  s.parameters.set("shifting.substeps", 2LL);
+  StepScene<2> scene{s, false, {}, "ilu0", false};
+  const auto make = [&] {
+    for (const auto& e : stepModules<2>())
+      if (e.name == "shifting") return e.make(scene);
+    return std::unique_ptr<StepModule<2>>();
+  };
+  EXPECT_TRUE(make()); // the control: one rank
+  scene.ranks = 2;
+  EXPECT_THROW(make(), UserError);
 }
 
 TEST(ShiftingMove, DiffusionLimitWithAnotherSpeedIsRefused) {
