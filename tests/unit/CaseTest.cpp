@@ -360,7 +360,7 @@ TEST(CaseTest, SolverUnknownKey) {
   const UserError e = expectOnlyError("solverUnknownKey", "system/solver.yaml", 3, 1, "solver.viscosNumber",
                                       "unknown key 'viscosNumber'");
   EXPECT_NE(e.message().find("did you mean 'viscousNumber'"), std::string::npos) << e.what();
-  EXPECT_NE(e.hint().find("valid: viscousNumber, reorderParticles, referenceVelocity, neighbourSkin, freeSurface, densityRelaxation, surfaceCollision, positiveLaplacian, wallInterpolation, wallInterpolationLimit, timeScheme, ppe"), std::string::npos) << e.hint();
+  EXPECT_NE(e.hint().find("valid: viscousNumber, reorderParticles, referenceVelocity, energyBudget, neighbourSkin, freeSurface, densityRelaxation, surfaceCollision, positiveLaplacian, wallInterpolation, wallInterpolationLimit, timeScheme, ppe"), std::string::npos) << e.hint();
 }
 
 TEST(CaseTest, SolverShiftingOutOfRange) {
