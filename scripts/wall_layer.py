@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """How far the first layer of fluid particles stands from each wall of a box case (the lid-driven cavities), from
 the case's last VTK output: along each wall, in ten stretches, the mean distance of the nearest particle columns,
-in units of dx. A lattice that fills the box stands at 0.5 dx; more is a particle-depleted layer next to the wall.
+in units of dx, and the particles within 1 dx of the wall per column (dx of its length). A lattice that fills the
+box stands at 0.5 dx with one particle per column; more distance and fewer particles are a depleted layer.
 
 With the output's shift field (writeFields: shift), also where the last step's shift changed the kinetic energy,
 sum_i m_i dr_i . grad(|u|^2 / 2)_i (grad by a quadratic least-squares fit over the fluid neighbours within 2.4 dx),
@@ -41,7 +42,8 @@ def box(case):
 
 
 def wall_layers(case, stretches=10):
-    """{wall: [mean first-layer distance / dx per stretch]} for the walls bottom, top, left, right."""
+    """{wall: ([mean first-layer distance / dx per stretch], [particles within 1 dx per column, per stretch])} for the
+    walls bottom, top, left, right."""
     lo, hi, dx = box(case)
     _, x, _ = last_output(case)
     inside = np.all((x > lo) & (x < hi), axis=1)
@@ -50,13 +52,14 @@ def wall_layers(case, stretches=10):
     for name, (axis, at, sign) in walls.items():
         along = 1 - axis
         edges = np.linspace(lo[along], hi[along], stretches + 1)
-        row = []
+        row, count = [], []
         for a, b in zip(edges, edges[1:]):
             sel = inside & (x[:, along] >= a) & (x[:, along] < b)
             columns = max(1, int(round((b - a) / dx)))
-            distance = np.sort(sign * (x[sel, axis] - at))[:columns]
-            row.append(distance.mean() / dx)
-        out[name] = row
+            distance = np.sort(sign * (x[sel, axis] - at))
+            row.append(distance[:columns].mean() / dx)
+            count.append(np.sum(distance < dx) / columns)
+        out[name] = (row, count)
     return out
 
 
@@ -95,8 +98,9 @@ def main(argv):
     for case in argv:
         print(f"{case} ({Path(last_output(case)[0]).name}): first layer's distance from each wall / dx, in ten stretches "
               "(bottom and top from x = min to max, left and right from y = min to max)")
-        for name, row in wall_layers(case).items():
-            print(f"  {name:6s} " + " ".join(f"{v:.2f}" for v in row) + f"   mean {np.mean(row):.2f}")
+        for name, (row, count) in wall_layers(case).items():
+            print(f"  {name:6s} distance " + " ".join(f"{v:.2f}" for v in row) + f"   mean {np.mean(row):.2f}")
+            print(f"  {'':6s} per column " + " ".join(f"{v:.2f}" for v in count) + f"   mean {np.mean(count):.2f}")
         shares = shift_energy(case)
         if shares:
             print(f"  the last step's shift changed the kinetic energy by {shares[1]:.4g}:")
