@@ -88,6 +88,8 @@ def shift_energy(case):
     regions = {"top-left corner": top & left, "top-right corner": top & right, "top layer": top & ~left & ~right,
                "other walls' layers": (bottom | left | right) & ~top, "interior": ~(top | bottom | left | right)}
     total = change[fluid].sum()
+    if total == 0:  # (the initial output: no shift yet)
+        return None
     return {name: change[fluid & r].sum() / total for name, r in regions.items()}, total
 
 
