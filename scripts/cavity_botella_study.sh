@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # cavity_botella_study.sh: the Re = 1000 cavity (cases/lidDrivenCavityRe1000's settings) at N particles per side,
 # with the singular lid (`lid`), the same with the wall blocks above the side walls at rest instead of moving with
-# the lid (`cornersAtRest`), or the regularised lid (`regularisedLid`, U = 16 x^2 (1 - x)^2), its centrelines
+# the lid (`cornersAtRest`), the regularised lid (`regularisedLid`, U = 16 x^2 (1 - x)^2) or the singular lid
+# with the columns next to its corners at half speed (`ramped`: regularisedLid with ramp: dx), its centrelines
 # sampled by quadratic MLS and compared with Botella & Peyret (1998) (../shared/reference/botella1998).
 #
-#   scripts/cavity_botella_study.sh singular|cornersAtRest|regularised N [N ...]
+#   scripts/cavity_botella_study.sh singular|cornersAtRest|regularised|ramped N [N ...]
 #
 # Walls are 3 dx thick at every N. Runs go to ${STUDY_DIR:-build/studies}/cavity_<variant>_N<N> on ${THREADS:-2}
 # threads (ENDTIME overrides t = 50, CFL the case's cfl 0.2, SPH_BIN build/bin); a finished run is reused. scripts/cavity_self_convergence.py compares runs.
@@ -13,7 +14,7 @@
 # names such a study's runs (cavity_<variant>_<NAME>_N<N>).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-if (($# < 2)); then sed -n 2,13p "$0" >&2; exit 2; fi
+if (($# < 2)); then sed -n 2,14p "$0" >&2; exit 2; fi
 variant=$1
 shift
 overCorners=true # the lid's blocks cover the wall corners above the side walls, or only the fluid's width
@@ -21,7 +22,8 @@ case $variant in
   singular) lid="{type: lid, value: [100, 0]}" ;;
   cornersAtRest) lid="{type: lid, value: [100, 0]}"; overCorners=false ;;
   regularised) lid="{type: regularisedLid, value: [100, 0], extent: [0, 100]}" ;;
-  *) echo "cavity_botella_study.sh: variant must be singular, cornersAtRest or regularised, not '$variant'" >&2; exit 2 ;;
+  ramped) lid="{type: regularisedLid, value: [100, 0], extent: [0, 100], ramp: DX}" ;;
+  *) echo "cavity_botella_study.sh: variant must be singular, cornersAtRest, regularised or ramped, not '$variant'" >&2; exit 2 ;;
 esac
 study=${STUDY_DIR:-build/studies}
 for n in "$@"; do
@@ -41,7 +43,7 @@ regions:
   - {name: fluid, type: box, min: [0, 0], max: [100, 100], marker: fluid}
 markers:
   wall: {type: wall, value: [0, 0]}
-  lid: $lid
+  lid: ${lid/DX/$dx}
 G
     cat > "$run/system/sample.yaml" <<S
 interpolation: quadratic

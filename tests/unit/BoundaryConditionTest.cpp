@@ -83,6 +83,24 @@ TEST(BoundaryCondition, FreeSlipWallReversesOnlyTheNormalComponent) {
   EXPECT_NEAR(out[0].dot(t), um.dot(t), 1e-15);
 }
 
+TEST(BoundaryCondition, RampedLidMovesItsEndColumnsAtHalfSpeed) {
+  // ramp w = 0.1 = dx along extent [0, 2]: boundary points at d = dx / 2 move at value / 2, from 3 dx / 2 at value,
+  // beyond the ends not at all; without ramp (the control) the quartic profile gives the end column almost nothing
+  const std::vector<Vec<2>> at = {Vec<2>(-0.05, 1.0), Vec<2>(0.05, 1.0), Vec<2>(0.15, 1.0), Vec<2>(1.0, 1.0), Vec<2>(1.95, 1.0)};
+  auto w = points<2>(at, at);
+  makeBoundaryCondition<2>("regularisedLid", {{"value", {3, 0}}, {"extent", {0, 2}}, {"ramp", {0.1}}})->setUp(w);
+  EXPECT_EQ(w.velocity[0], Vec<2>::Zero());
+  EXPECT_NEAR((w.velocity[1] - Vec<2>(1.5, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR((w.velocity[2] - Vec<2>(3, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR((w.velocity[3] - Vec<2>(3, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR((w.velocity[4] - Vec<2>(1.5, 0)).norm(), 0, 1e-14);
+  auto q = points<2>(at, at);
+  makeBoundaryCondition<2>("regularisedLid", {{"value", {3, 0}}, {"extent", {0, 2}}})->setUp(q);
+  EXPECT_LT(q.velocity[1].norm(), 0.03);
+  for (const double bad : {0.0, -0.1, 1.5})
+    EXPECT_THROW(makeBoundaryCondition<2>("regularisedLid", {{"value", {3, 0}}, {"extent", {0, 2}}, {"ramp", {bad}}}), UserError);
+}
+
 TEST(BoundaryCondition, RegularisedLidVanishesAtItsEndsWithZeroSlope) {
   // U = value 16 s^2 (1 - s)^2 along extent [0, 2]: 0 at both ends (and beyond, clamped), value at the middle
   auto bc = makeBoundaryCondition<2>("regularisedLid", {{"value", {3, 0}}, {"extent", {0, 2}}});
