@@ -1,5 +1,6 @@
 """Shared helpers of the study scripts: copy a shipped case, edit its files, run a diffusion case and read its results."""
 import csv
+import glob
 import os
 import re
 import shutil
@@ -66,3 +67,19 @@ def run_diffusion_case(folder, threads=2):
             "undershoot": max(float(r["undershoot"]) for r in hist), "iterations": int(last["iterations"]),
             "build": t["neighbours"] + t["stencils"] + t["matrix"], "solve": t["preconditioner"] + t["solve"],
             "total": t["total"]}
+
+
+def last_vtk(folder):
+    """(file, positions N x 3, {field: array}) of a case's last VTK output (not a crash snapshot)."""
+    from vtk import vtkXMLPolyDataReader
+    from vtk.util.numpy_support import vtk_to_numpy
+    files = sorted(f for f in glob.glob(os.path.join(folder, "VTK", "*_*.vtp")) if not f.endswith("crash.vtp"))
+    if not files:
+        raise SystemExit(f"{folder}: no VTK output")
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(files[-1])
+    r.Update()
+    d = r.GetOutput()
+    pd = d.GetPointData()
+    return files[-1], vtk_to_numpy(d.GetPoints().GetData()), {pd.GetArrayName(k): vtk_to_numpy(pd.GetArray(k))
+                                                              for k in range(pd.GetNumberOfArrays())}

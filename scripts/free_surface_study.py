@@ -20,7 +20,6 @@ per layer, speed, flatness and volume; the dam break's surge front Z = z / a aga
 is reported with its time and message, not dropped.
 """
 import csv
-import glob
 import math
 import os
 import subprocess
@@ -29,7 +28,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plotting_env import ensure_matplotlib  # noqa: E402
-from case_runs import BIN, ROOT, copy_case, edit  # noqa: E402
+from case_runs import BIN, ROOT, copy_case, edit, last_vtk  # noqa: E402
 
 A = 0.05715  # Martin & Moyce's column width (m)
 G = 9.81
@@ -65,18 +64,6 @@ def table(path):
     with open(path) as f:
         rows = list(csv.DictReader(f))
     return {k: [float(r[k]) if r[k] not in ("", "nan") else math.nan for r in rows] for k in rows[0]} if rows else {}
-
-
-def last_vtk(folder):
-    from vtk import vtkXMLPolyDataReader
-    from vtk.util.numpy_support import vtk_to_numpy
-    files = sorted(f for f in glob.glob(os.path.join(folder, "VTK", "*_*.vtp")) if not f.endswith("crash.vtp"))
-    r = vtkXMLPolyDataReader()
-    r.SetFileName(files[-1])
-    r.Update()
-    d = r.GetOutput()
-    pd = d.GetPointData()
-    return vtk_to_numpy(d.GetPoints().GetData()), {pd.GetArrayName(k): vtk_to_numpy(pd.GetArray(k)) for k in range(pd.GetNumberOfArrays())}
 
 
 def surface_operators(out, no_run):
@@ -121,7 +108,7 @@ def tank(out, no_run):
         code, wall, last = run(folder)
         if code != 0:
             raise SystemExit(f"hydrostaticTank failed: {last}")
-    x, f = last_vtk(folder)
+    _, x, f = last_vtk(folder)
     fluid = f["marker"] == 0
     p, layer, u = f["pressure"], f["freeSurface"], f["velocity"]
     H, dx = 1.0, 0.025

@@ -13,27 +13,15 @@ other walls' layers and the interior.
 
 The box and dx are the case's constant/geometry.yaml domain and spacing; the density is 1.
 """
-import glob
+import os
 import sys
 from pathlib import Path
 
 import numpy as np
-import vtk
 import yaml
-from vtk.util.numpy_support import vtk_to_numpy
 
-
-def last_output(case):
-    files = sorted(f for f in glob.glob(str(Path(case) / "VTK" / "*.vtp")) if "crash" not in f)
-    if not files:
-        sys.exit(f"{case}: no VTK output")
-    reader = vtk.vtkXMLPolyDataReader()
-    reader.SetFileName(files[-1])
-    reader.Update()
-    out = reader.GetOutput()
-    fields = {out.GetPointData().GetArrayName(k): vtk_to_numpy(out.GetPointData().GetArray(k))
-              for k in range(out.GetPointData().GetNumberOfArrays())}
-    return files[-1], vtk_to_numpy(out.GetPoints().GetData())[:, :2], fields
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from case_runs import last_vtk  # noqa: E402
 
 
 def box(case):
@@ -45,7 +33,8 @@ def wall_layers(case, stretches=10):
     """{wall: ([mean first-layer distance / dx per stretch], [particles within 1 dx per column, per stretch])} for the
     walls bottom, top, left, right."""
     lo, hi, dx = box(case)
-    _, x, _ = last_output(case)
+    _, x, _ = last_vtk(case)
+    x = x[:, :2]
     inside = np.all((x > lo) & (x < hi), axis=1)
     walls = {"bottom": (1, lo[1], 1), "top": (1, hi[1], -1), "left": (0, lo[0], 1), "right": (0, hi[0], -1)}
     out = {}
@@ -68,7 +57,8 @@ def shift_energy(case):
     from scipy.spatial import cKDTree
 
     lo, hi, dx = box(case)
-    _, x, fields = last_output(case)
+    _, x, fields = last_vtk(case)
+    x = x[:, :2]
     if "shift" not in fields:
         return None
     u, dr = fields["velocity"][:, :2], fields["shift"][:, :2]
@@ -98,7 +88,7 @@ def main(argv):
         print(__doc__)
         return 0 if argv else 2
     for case in argv:
-        print(f"{case} ({Path(last_output(case)[0]).name}): first layer's distance from each wall / dx, in ten stretches "
+        print(f"{case} ({Path(last_vtk(case)[0]).name}): first layer's distance from each wall / dx, in ten stretches "
               "(bottom and top from x = min to max, left and right from y = min to max)")
         for name, (row, count) in wall_layers(case).items():
             print(f"  {name:6s} distance " + " ".join(f"{v:.2f}" for v in row) + f"   mean {np.mean(row):.2f}")

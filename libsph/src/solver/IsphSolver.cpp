@@ -3,6 +3,7 @@
 #include "sph/solver/StepModule.hpp"
 #include "sph/linalg/KrylovSolver.hpp"
 #include "sph/linalg/PressurePreconditioner.hpp"
+#include "sph/operators/VelocityGradient.hpp"
 
 #include <algorithm>
 #include <array>
@@ -87,36 +88,30 @@ template <int D> struct IsphSolver<D>::Impl {
 };
 
 namespace {
+// sum_i 1/2 rho V_i |u_i|^2 over the particles i < n that `counts`, serially (the same bits on any thread count).
+template <class Field, class Counts>
+double kineticEnergyOf(const Field& u, const Eigen::VectorXd& volume, double density, Index n, Counts&& counts) {
+  double ke = 0;
+  for (Index i = 0; i < n; ++i)
+    if (counts(i)) ke += 0.5 * density * volume[i] * u.row(i).squaredNorm();
+  return ke;
+}
+
 // The kinetic energy of the own fluid particles, in the step's (cell) order, summed over the ranks: of the
 // predicted velocity u* from the first predictor term until the projection, else of the velocity.
 template <int D> double fluidKineticEnergy(const StepState<D>& st, bool projected) {
   const auto& u = st.predicted && !projected ? *st.predicted : st.cloud.vector("velocity");
-  double ke = 0;
-#pragma omp parallel for schedule(static) reduction(+ : ke)
-  for (Index i = 0; i < st.n; ++i)
-    if (st.solver.fluid[size_t(i)] && st.solver.owns(i)) ke += st.cloud.volume[i] * u.row(i).squaredNorm();
-  return st.solver.ranks().sum(0.5 * st.settings.density * ke);
+  return st.solver.ranks().sum(kineticEnergyOf(u, st.cloud.volume, st.settings.density, st.n,
+                                               [&](Index i) { return st.solver.fluid[size_t(i)] && st.solver.owns(i); }));
 }
 
-// The rate of viscous dissipation, sum_i V_i 2 rho nu S_i:S_i, S = (grad u + grad u^T) / 2 from the step's gradient
-// stencil (the walls' extended velocities in the near-wall rows).
+// The rate of viscous dissipation, sum_i V_i 2 rho nu S_i:S_i, S from the step's gradient stencil (the walls'
+// extended velocities in the near-wall rows), summed serially.
 template <int D> double viscousDissipation(const StepState<D>& st) {
-  const auto& u = st.cloud.vector("velocity");
-  std::vector<Eigen::VectorXd> g(size_t(D * D));
-  for (int a = 0; a < D; ++a)
-    for (int c = 0; c < D; ++c) g[size_t(a * D + c)] = st.gradient.apply(c, u.col(a));
+  const std::vector<Eigen::VectorXd> g = velocityGradient<D>(st.gradient, st.cloud.vector("velocity"));
   double sum = 0;
-#pragma omp parallel for schedule(static) reduction(+ : sum)
-  for (Index i = 0; i < st.n; ++i) {
-    if (!st.solver.fluid[size_t(i)] || !st.solver.owns(i)) continue;
-    double ss = 0;
-    for (int a = 0; a < D; ++a)
-      for (int c = 0; c < D; ++c) {
-        const double S = 0.5 * (g[size_t(a * D + c)][i] + g[size_t(c * D + a)][i]);
-        ss += S * S;
-      }
-    sum += st.cloud.volume[i] * 2 * ss;
-  }
+  for (Index i = 0; i < st.n; ++i)
+    if (st.solver.fluid[size_t(i)] && st.solver.owns(i)) sum += st.cloud.volume[i] * 2 * strainRateSquared<D>(g, i);
   return st.solver.ranks().sum(st.settings.density * st.settings.viscosity * sum);
 }
 } // namespace
@@ -218,12 +213,9 @@ template <int D> std::vector<std::string> IsphSolver<D>::ppeLaplacianRowModels()
 }
 
 template <int D> double IsphSolver<D>::kineticEnergy() const {
-  const auto& u = cloud_.vector("velocity");
-  double ke = 0;
   const Index own = halo_ ? halo_->owned() : cloud_.size(); // (between steps the own particles come first)
-  for (Index i = 0; i < own; ++i)
-    if (isFluid_[size_t(i)]) ke += 0.5 * s_.density * cloud_.volume[i] * u.row(i).squaredNorm();
-  return impl_->state.ranks().sum(ke);
+  return impl_->state.ranks().sum(
+      kineticEnergyOf(cloud_.vector("velocity"), cloud_.volume, s_.density, own, [&](Index i) { return isFluid_[size_t(i)] != 0; }));
 }
 
 template <int D> StepInfo IsphSolver<D>::step() {

@@ -18,6 +18,7 @@
 #include "sph/solver/StepModule.hpp"
 
 #include "sph/core/Names.hpp"
+#include "sph/operators/VelocityGradient.hpp"
 
 #include <algorithm>
 #include <array>
@@ -123,7 +124,6 @@ private:
 
 template <int D> class ShiftingMove : public StepModule<D> {
 public:
-  // diffusionLimit > 0: the strain speed h |S|, capped so that D dt / h^2 <= diffusionLimit
   struct Settings {
     double A, maxShift;
     bool quadratic;
@@ -171,9 +171,7 @@ public:
     auto& p = X.scalar("pressure");
     auto& shift = X.vector("shift");
     shift.setZero(n, D);
-    std::vector<Eigen::VectorXd> gu(size_t(D * D));
-    for (int a = 0; a < D; ++a)
-      for (int c = 0; c < D; ++c) gu[size_t(a * D + c)] = st.gradient.apply(c, u.col(a)); // d u_a / d x_c
+    const std::vector<Eigen::VectorXd> gu = velocityGradient<D>(st.gradient, u); // d u_a / d x_c at a * D + c
     // The speed in D = A h speed dt, per particle, from the step's velocity.
     const double dt = st.dt / c_.substeps, lim = c_.maxShift * s.dx / c_.substeps; // per substep
     Eigen::VectorXd speed(n);
@@ -181,28 +179,23 @@ public:
     for (Index i = 0; i < n; ++i) {
       if (!fluid[size_t(i)]) continue;
       speed[i] = u.row(i).norm();
-      if (c_.diffusionLimit > 0) { // D dt / h^2 = A speed dt / h
-        double twiceSS = 0; // 2 S:S, S = (grad u + grad u^T) / 2
-        for (int a = 0; a < D; ++a)
-          for (int c = 0; c < D; ++c) {
-            const double S = 0.5 * (gu[size_t(a * D + c)][i] + gu[size_t(c * D + a)][i]);
-            twiceSS += 2 * S * S;
-          }
-        speed[i] = std::min(st.h * std::sqrt(twiceSS), c_.diffusionLimit * st.h / (c_.A * dt));
-      } else if (c_.referenceSpeed > 0)
+      if (c_.diffusionLimit > 0) // h |S| = h sqrt(2 S:S), capped where D dt / h^2 = A speed dt / h reaches the limit
+        speed[i] = std::min(st.h * std::sqrt(2 * strainRateSquared<D>(gu, i)), c_.diffusionLimit * st.h / (c_.A * dt));
+      else if (c_.referenceSpeed > 0)
         speed[i] = c_.referenceSpeed;
     }
     // The shift, in substeps: each from the concentration gradient at the positions the earlier ones reached, over
     // the step's pairs (a pair that enters the support within the step is left out, one that leaves it has w = 0).
     const Eigen::MatrixXd start = c_.substeps > 1 ? Eigen::MatrixXd(X.position) : Eigen::MatrixXd();
+    const auto& nl = st.neighbours;
+    const PairPattern pairs = c_.substeps > 1 ? PairPattern{nl.offset, nl.neighbour, nl.searchedRows} : PairPattern{};
     Eigen::Matrix<double, D, Eigen::Dynamic> movedGradient;
     for (int k = 0; k < c_.substeps; ++k) {
       const Eigen::Matrix<double, D, Eigen::Dynamic>* gC = &st.concentrationGradient;
       if (k > 0) {
         X.position = start + shift;
-        const auto& nl = st.neighbours;
-        const NeighbourList<D> moved = filterNeighbourList<D>(PairPattern{nl.offset, nl.neighbour, nl.searchedRows}, X, s.domain,
-                                                              {s.kernel, nl.h, s.backend, nullptr, nl.pairCount()});
+        const NeighbourList<D> moved =
+            filterNeighbourList<D>(pairs, X, s.domain, {s.kernel, nl.h, s.backend, nullptr, nl.pairCount()});
         concentrationGradient<D>(moved, X.volume, fluid, c_.R, c_.n, kernelAtSpacing(s, nl.h), movedGradient);
         gC = &movedGradient;
       }
