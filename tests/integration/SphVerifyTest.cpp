@@ -13,8 +13,9 @@ namespace {
 
 const fs::path kSphVerify = kBin / "bin" / "sphVerify";
 
+// stdout and stderr in a folder of the running test's own: ctest -j runs the tests of this file side by side
 RunResult sphVerify(const std::string& args) {
-  const fs::path dir = kBin / "test-tmp" / "SphVerifyTest";
+  const fs::path dir = kBin / "test-tmp" / "SphVerifyTest" / ::testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::create_directories(dir);
   const std::string cmd = "'" + kSphVerify.string() + "' " + args + " >'" + (dir / "out").string() + "' 2>'" +
                           (dir / "err").string() + "'";
